@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.25)
+project(oms VERSION 0.1.0 DESCRIPTION "Object Model System: compact physical models of objects for pushing" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(OMS_WERROR "Treat compiler warnings as errors" OFF)
+option(OMS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OMS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OMS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# warnings and sanitizers apply to everything this project compiles
+add_library(oms_build_flags INTERFACE)
+target_compile_options(oms_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(OMS_WERROR)
+  target_compile_options(oms_build_flags INTERFACE -Werror)
+endif()
+if(OMS_SANITIZE)
+  target_compile_options(oms_build_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(oms_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# the library: one target, every module; sources follow include/oms/<module>/<concept>.h
+file(GLOB_RECURSE OMS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cc)
+add_library(oms ${OMS_SOURCES})
+add_library(oms::oms ALIAS oms)
+target_include_directories(oms PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(oms PUBLIC Eigen3::Eigen PRIVATE yaml-cpp $<BUILD_INTERFACE:oms_build_flags>)
+set_target_properties(oms PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME oms)
+
+# the command-line program
+add_executable(oms_cli apps/oms_main.cc)
+set_target_properties(oms_cli PROPERTIES OUTPUT_NAME oms RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(oms_cli PRIVATE oms nlohmann_json::nlohmann_json CLI11::CLI11 oms_build_flags)
+
+if(OMS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(OMS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# installation: library, headers, CMake package config, bin/oms
+install(TARGETS oms EXPORT omsTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS oms_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/oms DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT omsTargets NAMESPACE oms:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/oms)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/omsConfig.cmake.in ${PROJECT_BINARY_DIR}/omsConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/oms)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/omsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/omsConfig.cmake ${PROJECT_BINARY_DIR}/omsConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/oms)

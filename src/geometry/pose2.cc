@@ -1,0 +1,61 @@
+#include "oms/geometry/pose2.h"
+
+#include <numbers>
+
+namespace oms::geometry {
+
+double WrapAngle(double angle) {
+  double a = std::remainder(angle, 2.0 * std::numbers::pi);
+  // remainder gives [−π, π]; map −π to π so the range is half-open
+  if (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
+  return a;
+}
+
+Pose2::Pose2(double x, double y, double theta) : p_(x, y), theta_(WrapAngle(theta)) {}
+Pose2::Pose2(const Eigen::Vector2d& p, double theta) : p_(p), theta_(WrapAngle(theta)) {}
+
+Eigen::Matrix2d Pose2::rotation() const {
+  const double c = std::cos(theta_), s = std::sin(theta_);
+  Eigen::Matrix2d R;
+  R << c, -s, s, c;
+  return R;
+}
+
+Pose2 Pose2::operator*(const Pose2& X_BC) const { return {(*this) * X_BC.p_, theta_ + X_BC.theta_}; }
+
+Eigen::Vector2d Pose2::operator*(const Eigen::Vector2d& p_BQ) const { return p_ + RotateToParent(p_BQ); }
+
+Pose2 Pose2::Inverse() const { return {-RotateToChild(p_), -theta_}; }
+
+Eigen::Vector2d Pose2::RotateToParent(const Eigen::Vector2d& v_B) const {
+  const double c = std::cos(theta_), s = std::sin(theta_);
+  return {c * v_B.x() - s * v_B.y(), s * v_B.x() + c * v_B.y()};
+}
+
+Eigen::Vector2d Pose2::RotateToChild(const Eigen::Vector2d& v_A) const {
+  const double c = std::cos(theta_), s = std::sin(theta_);
+  return {c * v_A.x() + s * v_A.y(), -s * v_A.x() + c * v_A.y()};
+}
+
+Twist2 Pose2::TwistToParent(const Twist2& V_AB_B) const { return {RotateToParent(V_AB_B.v), V_AB_B.w}; }
+
+Pose2 Pose2::Integrate(const Twist2& V_AB_B, double dt) const {
+  // exp of the se(2) element (v dt, ω dt): the displacement in B is V(φ) v dt with φ = ω dt,
+  // V(φ) = [sinφ/φ, −(1−cosφ)/φ; (1−cosφ)/φ, sinφ/φ]; series near φ = 0 keeps it accurate, and
+  // 1 − cosφ = 2 sin²(φ/2) avoids the cancellation that costs ~1e-4 relative accuracy just above the switch
+  const double phi = V_AB_B.w * dt;
+  double a, b;  // sinφ/φ and (1−cosφ)/φ
+  if (std::abs(phi) < 1e-6) {
+    a = 1.0 - phi * phi / 6.0;
+    b = phi / 2.0 - phi * phi * phi / 24.0;
+  } else {
+    const double s = std::sin(0.5 * phi);
+    a = std::sin(phi) / phi;
+    b = 2.0 * s * s / phi;
+  }
+  const Eigen::Vector2d d = V_AB_B.v * dt;
+  const Eigen::Vector2d p_BBnext(a * d.x() - b * d.y(), b * d.x() + a * d.y());
+  return {(*this) * p_BBnext, theta_ + phi};
+}
+
+}  // namespace oms::geometry
