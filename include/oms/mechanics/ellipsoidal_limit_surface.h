@@ -21,11 +21,14 @@ class EllipsoidalLimitSurface final : public LimitSurface {
   ///   m_max = μρ/12 · (l₂³ asinh(l₁/l₂) + l₁³ asinh(l₂/l₁) + 2 l₁ l₂ √(l₁² + l₂²)),  ρ = f_n/(l₁ l₂).
   /// @throws std::invalid_argument unless l1, l2, mu, normal_force_N > 0.
   static EllipsoidalLimitSurface ForRectangle(double l1_m, double l2_m, double mu, double normal_force_N);
-  /// Uniform pressure over any simple polygon, f_max = μ f_n and m_max = μ ρ ∫∫|r − p_O| dA integrated
-  /// numerically (to ~1e-12 relative) about the point p_O (usually the centroid).
+  /// Uniform pressure over any simple polygon, f_max = μ f_n and m_max = μ ρ ∫∫|r − p_O| dA, ρ = f_n/area, about
+  /// the point p_O (usually the centroid; any point works, inside or not). The integral is a signed triangle fan
+  /// from p_O with each triangle's ∫R(θ)³/3 dθ in closed form, exact to rounding (docs/limit_surface.md).
+  /// @throws std::invalid_argument unless mu, normal_force_N > 0 and p_O is finite.
   static EllipsoidalLimitSurface ForPolygon(const geometry::Polygon& support, const Eigen::Vector2d& p_O,
                                             double mu, double normal_force_N);
-  /// f_max and m_max summed over a discrete pressure distribution.
+  /// f_max = μ Σ w_i and m_max = μ Σ w_i |r_i| summed over a discrete pressure distribution (about O, the origin
+  /// of its coordinates). @throws std::invalid_argument unless mu > 0, or if all the force acts at O (m_max = 0).
   static EllipsoidalLimitSurface ForPressure(const PressureDistribution& pressure, double mu);
 
   double f_max() const override { return f_max_; }  ///< max friction force [N]
