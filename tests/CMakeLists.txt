@@ -8,7 +8,9 @@ foreach(src IN LISTS OMS_TEST_SOURCES)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE oms GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json oms_build_flags)
   target_compile_definitions(${name} PRIVATE OMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OMS_CLI="$<TARGET_FILE:oms_cli>")
-  add_dependencies(${name} oms_cli)
+  if(src MATCHES "/cli/")
+    add_dependencies(${name} oms_cli)  # only the program's own tests need the program built
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
 endforeach()
 

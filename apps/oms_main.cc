@@ -1,0 +1,316 @@
+// The oms command-line program: a thin layer over the library. Every subcommand builds one JSON object; with --json
+// it is printed as JSON on stdout, otherwise as `key: value` lines. Errors: one line on stderr, exit 1 (bad input)
+// or 2 (bad usage).
+#include <cmath>
+#include <numbers>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "oms/mechanics/exact_limit_surface.h"
+#include "oms/mechanics/limit_surface_comparison.h"
+#include "oms/mechanics/pressure_distribution.h"
+#include "oms/mechanics/push_height_planner.h"
+#include "oms/models/box_model.h"
+#include "oms/models/object_catalog.h"
+#include "oms/models/quasi_static_push.h"
+
+namespace {
+
+using nlohmann::json;
+using oms::models::BoxModel;
+using oms::models::BoxParams;
+
+json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json Vec(const Eigen::Vector2d& v) { return json::array({v.x(), v.y()}); }
+
+double Finite(double v, const char* flag) {
+  if (!std::isfinite(v)) throw std::invalid_argument(std::string(flag) + " must be a finite number");
+  return v;
+}
+
+void Print(const json& j, bool as_json) {
+  if (as_json) {
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  for (const auto& [k, v] : j.items()) std::cout << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+}
+
+json ObjectJson(const BoxParams& p) {
+  const BoxModel model(p);
+  return {{"name", p.name},
+          {"shape", "box"},
+          {"dimensions_m", Vec(p.dimensions_m)},
+          {"mass_kg", p.mass_kg},
+          {"com_offset_m", Vec(p.com_offset_m)},
+          {"mu_table_static", p.mu_table.mu_static},
+          {"mu_table_kinetic", p.mu_table.mu_kinetic},
+          {"mu_finger_static", p.mu_finger.mu_static},
+          {"mu_finger_kinetic", p.mu_finger.mu_kinetic},
+          {"weight_N", p.weight_N()},
+          {"f_max_N", model.limit_surface().f_max()},
+          {"m_max_Nm", model.limit_surface().m_max()},
+          {"c_m", model.limit_surface().c()}};
+}
+
+std::string OutcomeName(oms::mechanics::StaticOutcome o) {
+  using oms::mechanics::StaticOutcome;
+  switch (o) {
+    case StaticOutcome::kNone: return "none";
+    case StaticOutcome::kSlide: return "slide";
+    case StaticOutcome::kTopple: return "topple";
+    case StaticOutcome::kSlideAndTopple: return "slide_and_topple";
+    case StaticOutcome::kLiftOff: return "lift_off";
+  }
+  return "unknown";
+}
+
+json PredictStatic(const BoxModel& model, oms::models::Face face, double height, double force, double offset) {
+  if (force < 0) throw std::invalid_argument("--force must be >= 0 N, got " + std::to_string(force));
+  const auto fp = model.PointOnFace(face, offset, height);
+  const Eigen::Vector3d f_O(force * fp.n_in_O.x(), force * fp.n_in_O.y(), 0.0);
+  const auto pred = model.topple_slide().Predict(fp.p_OP, f_O);
+  const Eigen::Vector3d dir(fp.n_in_O.x(), fp.n_in_O.y(), 0.0);
+  json j = {{"object", model.params().name},
+            {"face", std::string(oms::models::FaceName(face))},
+            {"point_O_m", Vec(fp.p_OP)},
+            {"force_O_N", Vec(f_O)},
+            {"outcome", OutcomeName(pred.outcome)},
+            {"normal_force_N", pred.normal_force_N},
+            {"center_of_pressure_O_m", Vec(pred.p_OZ)},
+            {"friction_required_N", pred.friction_required_N},
+            {"friction_available_N", pred.friction_available_N},
+            {"slide_force_N", model.topple_slide().CalcSlideForce(dir)},
+            {"topple_force_N", nullptr}};
+  const double ft = model.topple_slide().CalcToppleForce(fp.p_OP, dir);
+  if (std::isfinite(ft)) j["topple_force_N"] = ft;
+  if (pred.axis) {
+    j["rotation_axis"] = {{"point_O_m", Vec(pred.axis->point_O)},
+                          {"direction_O", Vec(pred.axis->direction_O)},
+                          {"pivot_vertices", std::vector<int>(pred.axis->pivot_vertices.begin(), pred.axis->pivot_vertices.end())}};
+  } else {
+    j["rotation_axis"] = nullptr;
+  }
+  return j;
+}
+
+json PlanHeight(const BoxModel& model, const std::string& mode, double finger_diameter, oms::models::Face face) {
+  oms::mechanics::PushHeightOptions opt;
+  opt.finger_diameter_m = finger_diameter;
+  const auto fp = model.PointOnFace(face, 0.0, 0.5 * model.params().dimensions_m.z());
+  const auto m = mode == "slide" ? oms::mechanics::PushMode::kSlide : oms::mechanics::PushMode::kTopple;
+  const auto plan = oms::mechanics::PlanPushHeight(model.topple_slide(), model.params().dimensions_m.z(), fp.n_in_O, m, opt);
+  json j = {{"object", model.params().name},
+            {"mode", mode},
+            {"face", std::string(oms::models::FaceName(face))},
+            {"feasible", plan.feasible},
+            {"height_m", nullptr},
+            {"force_N", nullptr},
+            {"force_low_N", plan.force_low_N},
+            {"force_high_N", plan.force_high_N},
+            {"h_min_m", plan.h_min_m},
+            {"h_max_m", plan.h_max_m},
+            {"message", plan.message}};
+  if (plan.feasible) {
+    j["height_m"] = plan.height_m;
+    j["force_N"] = plan.force_N;
+  }
+  return j;
+}
+
+json LimitSurfaceReport(const BoxModel& model, int grid, int samples) {
+  if (grid < 2 || grid > 2048) throw std::invalid_argument("--grid must be in [2, 2048], got " + std::to_string(grid));
+  if (samples < 1 || samples > 1000000) throw std::invalid_argument("--samples must be in [1, 1e6], got " + std::to_string(samples));
+  const auto& p = model.params();
+  const double mu = p.mu_table.mu_kinetic;
+  const auto pressure = p.com_offset_m.head<2>().isZero()
+                            ? oms::mechanics::PressureDistribution::Uniform(model.support_O(), p.weight_N(), grid)
+                            : oms::mechanics::PressureDistribution::Linear(model.support_O(), Eigen::Vector2d::Zero(),
+                                                                           p.weight_N(), grid);
+  const oms::mechanics::ExactLimitSurface exact(pressure, mu);
+  const auto dev = oms::mechanics::CompareLimitSurfaces(exact, model.limit_surface(), samples);
+  return {{"object", p.name},
+          {"grid", grid},
+          {"samples", dev.samples},
+          {"ellipsoid_f_max_N", model.limit_surface().f_max()},
+          {"ellipsoid_m_max_Nm", model.limit_surface().m_max()},
+          {"exact_f_max_N", exact.f_max()},
+          {"exact_m_max_Nm", exact.m_max()},
+          {"twist_angle_mean_deg", dev.mean_deg},
+          {"twist_angle_p95_deg", dev.p95_deg},
+          {"twist_angle_max_deg", dev.max_deg}};
+}
+
+json Push(const BoxModel& model, double offset, double speed, double duration) {
+  if (!(speed > 0) || speed > 1.0) throw std::invalid_argument("--speed must be in (0, 1] m/s, got " + std::to_string(speed));
+  if (!(duration > 0) || duration > 600) throw std::invalid_argument("--duration must be in (0, 600] s, got " + std::to_string(duration));
+  oms::models::PushRolloutOptions opt;
+  opt.duration_s = duration;
+  const auto r = oms::models::RollOutStraightPush(model, oms::geometry::Pose2(), oms::models::Face::kNegX, offset,
+                                                  Eigen::Vector2d(speed, 0.0), opt);
+  return {{"object", model.params().name},
+          {"offset_m", offset},
+          {"speed_mps", speed},
+          {"duration_s", r.duration_s},
+          {"final_pose", {r.X_WO_final.x(), r.X_WO_final.y(), r.X_WO_final.theta()}},
+          {"final_yaw_deg", r.X_WO_final.theta() * 180.0 / std::numbers::pi},
+          {"finger_travel_m", r.finger_travel_m},
+          {"finger_slip_m", r.slip_distance_m},
+          {"contact_lost", r.contact_lost},
+          {"steps", r.steps}};
+}
+
+json Demo() {
+  json objects = json::array();
+  for (const auto& p : oms::models::BuiltinCatalog()) {
+    const BoxModel model(p);
+    json o = ObjectJson(p);
+    const json slide = PlanHeight(model, "slide", 0.02, oms::models::Face::kNegX);
+    const json topple = PlanHeight(model, "topple", 0.02, oms::models::Face::kNegX);
+    o["plan_slide"] = slide;
+    o["plan_topple"] = topple;
+    // check each feasible plan against the static model: a force just past the sliding force at the slide height
+    // slides; the planned force at the topple height topples
+    if (slide["feasible"].get<bool>()) {
+      const double f = 1.05 * model.topple_slide().CalcSlideForce(Eigen::Vector3d::UnitX());
+      o["check_slide"] = PredictStatic(model, oms::models::Face::kNegX, slide["height_m"].get<double>(), f, 0.0)["outcome"];
+    }
+    if (topple["feasible"].get<bool>()) {
+      o["check_topple"] = PredictStatic(model, oms::models::Face::kNegX, topple["height_m"].get<double>(),
+                                        1.02 * topple["force_N"].get<double>(), 0.0)["outcome"];
+    }
+    o["push_centre"] = Push(model, 0.0, 0.05, 2.0);
+    o["push_offset_1cm"] = Push(model, 0.01, 0.05, 2.0);
+    objects.push_back(o);
+  }
+  return {{"demo", "box object model on the built-in catalog"}, {"objects", objects}};
+}
+
+// the demo as a short report a person reads
+void PrintDemoText(const json& demo) {
+  std::printf("oms demo: the box Object Model on the built-in catalog (SI units)\n");
+  for (const auto& o : demo["objects"]) {
+    const auto& d = o["dimensions_m"];
+    std::printf("\n%s: %.3f x %.3f x %.3f m, %.3f kg, f_max %.3f N, m_max %.4f N m, c %.4f m\n",
+                o["name"].get<std::string>().c_str(), d[0].get<double>(), d[1].get<double>(), d[2].get<double>(),
+                o["mass_kg"].get<double>(), o["f_max_N"].get<double>(), o["m_max_Nm"].get<double>(),
+                o["c_m"].get<double>());
+    for (const char* mode : {"slide", "topple"}) {
+      const json& plan = o[std::string("plan_") + mode];
+      if (plan["feasible"].get<bool>()) {
+        std::printf("  %-6s only: %s (static model at that height: %s)\n", mode,
+                    plan["message"].get<std::string>().c_str(),
+                    o[std::string("check_") + mode].get<std::string>().c_str());
+      } else {
+        std::printf("  %-6s only: not possible (%s)\n", mode, plan["message"].get<std::string>().c_str());
+      }
+    }
+    const json& a = o["push_centre"];
+    const json& b = o["push_offset_1cm"];
+    std::printf("  push 2 s at 5 cm/s on face -x: through the centre of pressure -> x %+.4f m, yaw %+.2f deg;"
+                " 1 cm off-centre -> x %+.4f m, y %+.4f m, yaw %+.2f deg, finger slip %.4f m\n",
+                a["final_pose"][0].get<double>(), a["final_yaw_deg"].get<double>(), b["final_pose"][0].get<double>(),
+                b["final_pose"][1].get<double>(), b["final_yaw_deg"].get<double>(), b["finger_slip_m"].get<double>());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"oms — the Object Model System: compact physical models of objects for pushing"};
+  app.require_subcommand(1);
+  bool as_json = false;
+  std::string object;
+
+  auto* objects_cmd = app.add_subcommand("objects", "list the built-in catalog");
+  objects_cmd->add_flag("--json", as_json, "print one JSON object");
+
+  auto* describe = app.add_subcommand("describe", "an object's parameters and limit surface");
+  describe->add_option("OBJECT", object, "catalog name or YAML file")->required();
+  describe->add_flag("--json", as_json, "print one JSON object");
+
+  std::string face = "-x", mode;
+  double height = 0, force = 0, offset = 0, finger_diameter = 0.02, speed = 0.05, duration = 2.0;
+  int grid = 64, samples = 2000;
+  auto* predict = app.add_subcommand("predict-static", "topple / slide prediction for a horizontal push on a face");
+  predict->add_option("OBJECT", object, "catalog name or YAML file")->required();
+  predict->add_option("--face", face, "face pushed into: +x, -x, +y, -y")->required();
+  predict->add_option("--height", height, "pushing height above the table [m]")->required();
+  predict->add_option("--force", force, "force magnitude [N]")->required();
+  predict->add_option("--offset", offset, "offset along the face from its centre [m] (+y on x faces, +x on y faces)");
+  predict->add_flag("--json", as_json, "print one JSON object");
+
+  auto* plan = app.add_subcommand("plan-height", "pushing height to slide only or topple only (thesis sec. 5.1)");
+  plan->add_option("OBJECT", object, "catalog name or YAML file")->required();
+  plan->add_option("--mode", mode, "slide or topple")->required()->check(CLI::IsMember({"slide", "topple"}));
+  plan->add_option("--finger-diameter", finger_diameter, "fingertip diameter along the table normal [m]");
+  plan->add_option("--face", face, "face pushed into (default -x: pushing forward)");
+  plan->add_flag("--json", as_json, "print one JSON object");
+
+  auto* ls = app.add_subcommand("limit-surface", "exact vs ellipsoidal limit surface");
+  ls->add_option("OBJECT", object, "catalog name or YAML file")->required();
+  ls->add_option("--grid", grid, "integration cells per axis (default 64)");
+  ls->add_option("--samples", samples, "twist directions sampled (default 2000)");
+  ls->add_flag("--json", as_json, "print one JSON object");
+
+  auto* push = app.add_subcommand("push", "quasi-static push on face -x predicted by the planar sliding model");
+  push->add_option("OBJECT", object, "catalog name or YAML file")->required();
+  push->add_option("--offset", offset, "contact offset along the face from its centre [m]");
+  push->add_option("--speed", speed, "finger speed along +x [m/s] (default 0.05)");
+  push->add_option("--duration", duration, "push duration [s] (default 2)");
+  push->add_flag("--json", as_json, "print one JSON object");
+
+  auto* demo = app.add_subcommand("demo", "the main job: the box model on the built-in catalog");
+  demo->add_flag("--json", as_json, "print one JSON object");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "oms: error: " << e.what() << " (see oms --help)\n";
+    return 2;
+  }
+
+  try {
+    json out;
+    if (*objects_cmd) {
+      json list = json::array();
+      for (const auto& p : oms::models::BuiltinCatalog()) list.push_back(ObjectJson(p));
+      out = {{"objects", list}};
+    } else if (*demo) {
+      out = Demo();
+    } else {
+      const BoxModel model(oms::models::ResolveObject(object));
+      if (*describe) {
+        out = ObjectJson(model.params());
+      } else if (*predict) {
+        out = PredictStatic(model, oms::models::ParseFace(face), Finite(height, "--height"), Finite(force, "--force"),
+                            Finite(offset, "--offset"));
+      } else if (*plan) {
+        out = PlanHeight(model, mode, Finite(finger_diameter, "--finger-diameter"), oms::models::ParseFace(face));
+      } else if (*ls) {
+        out = LimitSurfaceReport(model, grid, samples);
+      } else if (*push) {
+        out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
+      }
+    }
+    if (*demo && !as_json) {
+      PrintDemoText(out);
+    } else {
+      Print(out, as_json);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "oms: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,174 @@
+// The oms program as users script it: one JSON object on stdout with --json, one error line on stderr otherwise.
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+struct CliRun {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+// a scratch path private to this process: ctest runs the tests of this file in parallel processes
+std::string Scratch(const std::string& name) {
+  return ::testing::TempDir() + "/oms_cli_" + std::to_string(getpid()) + "_" + name;
+}
+
+CliRun Oms(const std::string& args) {
+  const std::string err_file = Scratch("stderr.txt");
+  const std::string cmd = std::string(OMS_CLI) + " " + args + " 2>" + err_file;
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(pipe);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+json Json(const std::string& args) {
+  const CliRun r = Oms(args);
+  EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
+  EXPECT_EQ(r.err, "");
+  // exactly one JSON object, on one line
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  return json::parse(r.out);
+}
+
+TEST(Cli, DescribeHasTheContractFields) {
+  const json j = Json("describe ice-tea --json");
+  for (const char* k : {"name", "dimensions_m", "mass_kg", "mu_table_static", "mu_table_kinetic", "mu_finger_static",
+                        "mu_finger_kinetic", "f_max_N", "m_max_Nm", "c_m"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_EQ(j["name"], "ice-tea");
+  EXPECT_DOUBLE_EQ(j["mass_kg"].get<double>(), 0.419);
+  EXPECT_DOUBLE_EQ(j["f_max_N"].get<double>(), 0.269 * 0.419 * 9.81);
+  EXPECT_NEAR(j["c_m"].get<double>(), j["m_max_Nm"].get<double>() / j["f_max_N"].get<double>(), 1e-15);
+  // the unit square's mean distance from its centre is 0.382597858; the 0.09 m base scales it
+  EXPECT_NEAR(j["c_m"].get<double>(), 0.09 * 0.3825978582, 1e-9);
+}
+
+TEST(Cli, DescribeReadsYamlFiles) {
+  const json j = Json(std::string("describe ") + OMS_SOURCE_DIR + "/examples/objects/book.yaml --json");
+  EXPECT_EQ(j["name"], "book");
+  EXPECT_DOUBLE_EQ(j["f_max_N"].get<double>(), 0.30 * 0.8 * 9.81);
+}
+
+TEST(Cli, ObjectsListsTheCatalog) {
+  const json j = Json("objects --json");
+  ASSERT_EQ(j["objects"].size(), 3u);
+  EXPECT_EQ(j["objects"][0]["name"], "ice-tea");
+  EXPECT_EQ(j["objects"][2]["name"], "cereal");
+}
+
+TEST(Cli, PredictStaticOutcomesAroundTheTextbookThreshold) {
+  // ice-tea: w = 0.09 m, μs = 0.298 → h* = w/(2 μs) = 0.1510 m; slide force μs m g = 1.2249 N
+  const json high = Json("predict-static ice-tea --face -x --height 0.20 --force 1.0 --json");
+  EXPECT_EQ(high["outcome"], "topple");  // tips at m g (w/2)/h = 0.9248 N < 1.0 N < 1.2249 N
+  EXPECT_NEAR(high["topple_force_N"].get<double>(), 4.11039 * 0.045 / 0.20, 1e-9);
+  const std::vector<int> far_edge_pivots = high["rotation_axis"]["pivot_vertices"];
+  EXPECT_EQ(far_edge_pivots.size(), 2u);
+  // pushing +x tips about the far edge x = +0.045 with the axis along +y
+  EXPECT_NEAR(high["rotation_axis"]["point_O_m"][0].get<double>(), 0.045, 1e-12);
+  EXPECT_NEAR(high["rotation_axis"]["direction_O"][1].get<double>(), 1.0, 1e-12);
+  const json low = Json("predict-static ice-tea --face -x --height 0.05 --force 1.3 --json");
+  EXPECT_EQ(low["outcome"], "slide");
+  EXPECT_TRUE(low["rotation_axis"].is_null());
+  EXPECT_EQ(Json("predict-static ice-tea --face -x --height 0.05 --force 0.5 --json")["outcome"], "none");
+  EXPECT_EQ(Json("predict-static ice-tea --face +y --height 0.22 --force 2.0 --json")["outcome"], "slide_and_topple");
+}
+
+TEST(Cli, PlanHeightFeasibleAndInfeasible) {
+  const json slide = Json("plan-height ice-tea --mode slide --json");
+  EXPECT_TRUE(slide["feasible"].get<bool>());
+  EXPECT_GT(slide["height_m"].get<double>(), 0.012);
+  EXPECT_GT(slide["force_N"].get<double>(), 1.1 * 0.298 * 0.419 * 9.81);
+  // a flat box cannot be tipped by a push from the side without sliding
+  const std::string flat = Scratch("flat.yaml");
+  std::ofstream(flat) << "name: tray\nshape: box\ndimensions_m: [0.3, 0.2, 0.03]\nmass_kg: 0.5\n"
+                         "mu_table: {static: 0.3, kinetic: 0.25}\nmu_finger: {static: 0.6, kinetic: 0.5}\n";
+  const json topple = Json("plan-height " + flat + " --mode topple --json");
+  EXPECT_FALSE(topple["feasible"].get<bool>());
+  EXPECT_TRUE(topple["height_m"].is_null());
+  EXPECT_FALSE(topple["message"].get<std::string>().empty());
+}
+
+TEST(Cli, PushThroughTheCentreTranslates) {
+  const json j = Json("push ice-tea --speed 0.05 --duration 2 --json");
+  EXPECT_NEAR(j["final_pose"][0].get<double>(), 0.1, 1e-9);
+  EXPECT_NEAR(j["final_pose"][2].get<double>(), 0.0, 1e-12);
+}
+
+TEST(Cli, LimitSurfaceReportsTheDeviation) {
+  const json j = Json("limit-surface ice-tea --grid 32 --samples 200 --json");
+  EXPECT_NEAR(j["exact_f_max_N"].get<double>(), j["ellipsoid_f_max_N"].get<double>(), 1e-12);
+  EXPECT_NEAR(j["exact_m_max_Nm"].get<double>(), j["ellipsoid_m_max_Nm"].get<double>(),
+              2e-3 * j["ellipsoid_m_max_Nm"].get<double>());
+  EXPECT_GT(j["twist_angle_max_deg"].get<double>(), j["twist_angle_mean_deg"].get<double>());
+}
+
+TEST(Cli, DemoRunsTheMainJobAndItsChecksAgree) {
+  const json j = Json("demo --json");
+  ASSERT_EQ(j["objects"].size(), 3u);
+  for (const auto& o : j["objects"]) {
+    if (o["plan_slide"]["feasible"].get<bool>()) {
+      EXPECT_EQ(o["check_slide"], "slide") << o["name"];
+    }
+    if (o["plan_topple"]["feasible"].get<bool>()) {
+      EXPECT_EQ(o["check_topple"], "topple") << o["name"];
+    }
+    EXPECT_NEAR(o["push_centre"]["final_pose"][2].get<double>(), 0.0, 1e-12);
+  }
+}
+
+TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
+  struct Case {
+    std::string args;
+    int status;
+    std::string expected;
+  };
+  const std::string empty = Scratch("empty.yaml");
+  std::ofstream(empty) << "";
+  const Case cases[] = {
+      {"describe teapot --json", 1, "unknown object 'teapot'"},
+      {"describe " + empty + " --json", 1, "expected a mapping"},
+      {"predict-static ice-tea --face top --height 0.1 --force 1 --json", 1, "unknown face 'top'"},
+      {"predict-static ice-tea --face -x --height 0.5 --force 1 --json", 1, "height must be within the face"},
+      {"predict-static ice-tea --face -x --height nan --force 1 --json", 1, "finite"},
+      {"predict-static ice-tea --face -x --height 0.1 --force -3 --json", 1, "--force must be >= 0"},
+      {"predict-static ice-tea --face -x --height 0.1 --json", 2, "--force"},
+      {"predict-static ice-tea --face -x --height abc --force 1 --json", 2, "--height"},
+      {"plan-height ice-tea --mode fly --json", 2, "fly"},
+      {"plan-height ice-tea --mode slide --finger-diameter -1 --json", 1, "finger"},
+      {"limit-surface ice-tea --grid 0 --json", 1, "--grid"},
+      {"frobnicate", 2, "subcommand"},
+      {"", 2, "subcommand"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = Oms(c.args);
+    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.out, "") << c.args;
+    EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+  }
+}
+
+}  // namespace
