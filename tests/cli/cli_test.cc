@@ -40,6 +40,7 @@ CliRun Oms(const std::string& args) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   std::ifstream e(err_file);
   r.err.assign(std::istreambuf_iterator<char>(e), {});
+  std::remove(err_file.c_str());
   return r;
 }
 
@@ -109,6 +110,7 @@ TEST(Cli, PlanHeightFeasibleAndInfeasible) {
   EXPECT_FALSE(topple["feasible"].get<bool>());
   EXPECT_TRUE(topple["height_m"].is_null());
   EXPECT_FALSE(topple["message"].get<std::string>().empty());
+  std::remove(flat.c_str());
 }
 
 TEST(Cli, PushThroughTheCentreTranslates) {
@@ -169,6 +171,7 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
     EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
   }
+  std::remove(empty.c_str());
 }
 
 }  // namespace
