@@ -111,6 +111,17 @@ Polygon::Polygon(std::vector<Eigen::Vector2d> vertices) : vertices_(std::move(ve
   if (!(std::abs(a2) > 1e-12 * scale * scale))
     throw std::invalid_argument("polygon has zero area (signed area " + std::to_string(0.5 * a2) + ")");
   if (a2 < 0.0) std::reverse(vertices_.begin(), vertices_.end());
+
+  // per-edge data the queries reuse
+  edges_.resize(n);
+  inv_edge_sq_.resize(n);
+  normals_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    edges_[i] = vertices_[(i + 1) % n] - vertices_[i];
+    inv_edge_sq_[i] = 1.0 / edges_[i].squaredNorm();
+    normals_[i] = OutwardNormal(vertices_[i], vertices_[(i + 1) % n]);
+  }
+  tolerance_ = 1e-12 * scale;
 }
 
 Polygon Polygon::Rectangle(double lx, double ly, const Eigen::Vector2d& center) {
@@ -191,18 +202,14 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> Polygon::Bounds() const {
   return {lo, hi};
 }
 
-bool Polygon::Contains(const Eigen::Vector2d& p) const {
-  // boundary first (within a tiny relative tolerance), then the crossing number of a ray towards +x
-  const double tol = 1e-12 * Scale(vertices_);
+bool Polygon::CrossingInside(const Eigen::Vector2d& p) const {
   bool inside = false;
   const int n = size();
   for (int i = 0, j = n - 1; i < n; j = i++) {
     const Eigen::Vector2d& a = vertices_[j];
     const Eigen::Vector2d& b = vertices_[i];
-    const Eigen::Vector2d e = b - a;
-    const double s = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    if ((a + s * e - p).norm() <= tol) return true;
     if ((a.y() > p.y()) != (b.y() > p.y())) {
+      const Eigen::Vector2d& e = edges_[j];
       const double x = a.x() + (p.y() - a.y()) * e.x() / e.y();
       if (p.x() < x) inside = !inside;
     }
@@ -210,30 +217,41 @@ bool Polygon::Contains(const Eigen::Vector2d& p) const {
   return inside;
 }
 
-BoundaryPoint Polygon::NearestBoundaryPoint(const Eigen::Vector2d& p) const {
-  // closest point over all edges
-  BoundaryPoint best;
-  best.distance = std::numeric_limits<double>::infinity();
+bool Polygon::Contains(const Eigen::Vector2d& p) const {
+  // boundary first (within a tiny relative tolerance), then the crossing number of a ray towards +x
   const int n = size();
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d& a = vertices_[i];
-    const Eigen::Vector2d e = vertex(i + 1) - a;
-    const double s = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    const Eigen::Vector2d q = a + s * e;
-    const double d = (p - q).norm();
-    if (d < best.distance) {
+    const double s = std::clamp((p - a).dot(edges_[i]) * inv_edge_sq_[i], 0.0, 1.0);
+    if ((a + s * edges_[i] - p).squaredNorm() <= tolerance_ * tolerance_) return true;
+  }
+  return CrossingInside(p);
+}
+
+BoundaryPoint Polygon::NearestBoundaryPoint(const Eigen::Vector2d& p) const {
+  // closest point over all edges
+  BoundaryPoint best;
+  double best_sq = std::numeric_limits<double>::infinity();
+  const int n = size();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = vertices_[i];
+    const double s = std::clamp((p - a).dot(edges_[i]) * inv_edge_sq_[i], 0.0, 1.0);
+    const Eigen::Vector2d q = a + s * edges_[i];
+    const double d_sq = (p - q).squaredNorm();
+    if (d_sq < best_sq) {
       best.point = q;
       best.edge = i;
       best.edge_param = s;
-      best.distance = d;
+      best_sq = d_sq;
     }
   }
-  best.inside = Contains(p);
+  best.distance = std::sqrt(best_sq);
+  best.inside = best.distance <= tolerance_ || CrossingInside(p);
 
   // outward normal: the edge's inside an edge; at a vertex the direction to (or from) the query
   const int i = best.edge;
   if (best.edge_param > 0.0 && best.edge_param < 1.0) {
-    best.normal = OutwardNormal(vertex(i), vertex(i + 1));
+    best.normal = normals_[i];
   } else if (best.distance > 0.0) {
     const Eigen::Vector2d u = (p - best.point) / best.distance;
     best.normal = best.inside ? Eigen::Vector2d(-u) : u;
@@ -249,7 +267,7 @@ std::optional<RayHit> Polygon::IntersectRay(const Eigen::Vector2d& origin, const
     throw std::invalid_argument("IntersectRay needs a finite origin and a finite non-zero direction, got origin " +
                                 Str(origin) + ", dir " + Str(dir));
   const Eigen::Vector2d u = dir.normalized();
-  const double tol = 1e-12 * Scale(vertices_);
+  const double tol = tolerance_;
   std::optional<RayHit> best;
   const int n = size();
   for (int i = 0; i < n; ++i) {

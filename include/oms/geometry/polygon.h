@@ -65,7 +65,15 @@ class Polygon {
   Polygon Translated(const Eigen::Vector2d& d) const;
 
  private:
+  // crossing-number parity of a ray towards +x (points on the boundary are not decided here)
+  bool CrossingInside(const Eigen::Vector2d& p) const;
+
   std::vector<Eigen::Vector2d> vertices_;
+  // per edge i = (v_i, v_{i+1}), computed once: e_i, 1/|e_i|², outward unit normal
+  std::vector<Eigen::Vector2d> edges_;
+  std::vector<double> inv_edge_sq_;
+  std::vector<Eigen::Vector2d> normals_;
+  double tolerance_ = 0.0;  // boundary tolerance: 1e-12 × the bounding-box diagonal [m]
 };
 
 }  // namespace oms::geometry

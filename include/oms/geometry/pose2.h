@@ -35,6 +35,14 @@ class Pose2 {
   Eigen::Vector2d operator*(const Eigen::Vector2d& p_BQ) const;
   /// X_BA.
   Pose2 Inverse() const;
+  /// The same orientation at a translated origin: X_AB' with p_AB' = p_AB + d_A.
+  Pose2 Translated(const Eigen::Vector2d& d_A) const {
+    Pose2 X = *this;
+    X.p_ += d_A;
+    return X;
+  }
+  /// p_BQ = X_AB⁻¹ * p_AQ, without forming the inverse.
+  Eigen::Vector2d TransformToChild(const Eigen::Vector2d& p_AQ) const { return RotateToChild(p_AQ - p_); }
   /// Rotates a free vector from B to A (no translation): v_A = R_AB v_B.
   Eigen::Vector2d RotateToParent(const Eigen::Vector2d& v_B) const;
   /// Rotates a free vector from A to B: v_B = R_ABᵀ v_A.
@@ -49,6 +57,9 @@ class Pose2 {
  private:
   Eigen::Vector2d p_ = Eigen::Vector2d::Zero();
   double theta_ = 0.0;
+  // cos θ and sin θ, computed once: every frame change reuses them (the simulator changes frames each step)
+  double cos_ = 1.0;
+  double sin_ = 0.0;
 };
 
 }  // namespace oms::geometry
