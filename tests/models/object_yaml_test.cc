@@ -76,7 +76,7 @@ TEST(ObjectYaml, EachBadFileNamesTheProblem) {
       {Replace(book, "[0.24, 0.17, 0.04]", "[0.24, 0, 0.04]"), "dimensions_m ly must be > 0, got 0"},
       {Replace(book, "mass_kg: 0.8", "mass: 0.8"), "unknown field 'mass'"},
       {Replace(book, "{static: 0.35, kinetic: 0.30}", "0.35"), "mu_table' must be a mapping"},
-      {Replace(book, "{static: 0.70, kinetic: 0.60}", "{static: 0.7}"), "missing field 'kinetic'"},
+      {Replace(book, "{static: 0.70, kinetic: 0.60}", "{static: 0.7}"), "missing field 'mu_finger.kinetic'"},
       {book + "com_offset_m: [0.2, 0, 0]\n", "com_offset_m x must lie inside the box"},
       {"name: [unclosed", "not valid YAML"},
       {"just a sentence", "expected a mapping"},
