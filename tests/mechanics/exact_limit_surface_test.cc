@@ -8,7 +8,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "oms/geometry/polygon.h"
 #include "oms/mechanics/ellipsoidal_limit_surface.h"
+#include "oms/mechanics/pressure_distribution.h"
 
 namespace oms::mechanics {
 namespace {
@@ -148,6 +150,25 @@ TEST(ExactLimitSurfaceTest, BlockedLoopAndRemainderAgreeWithAPlainSum) {
     }
     EXPECT_NEAR((ls.CalcWrench(V).vector() - expected).norm(), 0.0, 1e-14);
   }
+}
+
+// Near pure translation along x, the exact surface's torque grows as dτ/dω = μ Σ w_i x_i² / |v| — the second
+// moment of the pressure ALONG the push — while the ellipsoid's grows as m_max²/f_max = μ N c². For a rectangle
+// l1 × l2 pushed along l1 that is μ N l1²/12 against μ N c², so the exact surface resists turning less and an
+// almost-centred push turns the part faster than the ellipsoid predicts (docs/simulator.md, truth comparison).
+TEST(ExactLimitSurfaceTest, RotationalStiffnessNearPureTranslationIsTheSecondMomentAlongThePush) {
+  const double l1 = 0.062, l2 = 0.093, N = 5.0031, mu = 0.24;
+  const ExactLimitSurface exact(PressureDistribution::Uniform(geometry::Polygon::Rectangle(l1, l2), N, 400), mu);
+  const double v = 0.02, w = 1e-6;  // a 2 cm/s push turning slowly
+  const double dtau_dw = (exact.CalcWrench({v, 0.0, w}).tau - exact.CalcWrench({v, 0.0, -w}).tau) / (2 * w);
+  const double predicted = mu * N * (l1 * l1 / 12.0) / v;
+  EXPECT_NEAR(dtau_dw, predicted, 2e-4 * predicted);
+  const auto ellipse = EllipsoidalLimitSurface::ForRectangle(l1, l2, mu, N);
+  const double ellipse_dtau_dw = (ellipse.CalcWrench({v, 0.0, w}).tau - ellipse.CalcWrench({v, 0.0, -w}).tau) / (2 * w);
+  EXPECT_NEAR(ellipse_dtau_dw, mu * N * ellipse.c() * ellipse.c() / v, 1e-6 * ellipse_dtau_dw);
+  // coffee base pushed on its short side: the ellipsoid is ~2.6 times stiffer in rotation
+  EXPECT_NEAR(ellipse_dtau_dw / dtau_dw, ellipse.c() * ellipse.c() / (l1 * l1 / 12.0), 1e-3);
+  EXPECT_GT(ellipse_dtau_dw / dtau_dw, 2.5);
 }
 
 TEST(ExactLimitSurfaceTest, ThrowsOnBadInputWithTheOffendingValue) {
