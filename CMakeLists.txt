@@ -20,10 +20,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(mujoco 2.2 REQUIRED)  # the rigid-body truth of the simulator
 
 # warnings and sanitizers apply to everything this project compiles
 add_library(oms_build_flags INTERFACE)
 target_compile_options(oms_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O3 (GCC bug 105329)
+  target_compile_options(oms_build_flags INTERFACE -Wno-restrict)
+endif()
 if(OMS_WERROR)
   target_compile_options(oms_build_flags INTERFACE -Werror)
 endif()
@@ -36,10 +41,10 @@ endif()
 file(GLOB_RECURSE OMS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cc)
 add_library(oms ${OMS_SOURCES})
 add_library(oms::oms ALIAS oms)
-target_include_directories(oms PUBLIC
+target_include_directories(oms PRIVATE ${PROJECT_SOURCE_DIR}/src PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(oms PUBLIC Eigen3::Eigen PRIVATE yaml-cpp $<BUILD_INTERFACE:oms_build_flags>)
+target_link_libraries(oms PUBLIC Eigen3::Eigen PRIVATE yaml-cpp mujoco::mujoco $<BUILD_INTERFACE:oms_build_flags>)
 set_target_properties(oms PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME oms)
 
 # the command-line program

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # later modules: robot kinematics, physics truth, logs, knowledge base, estimation
   liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev libmujoco-dev
+  libqhull-dev  # libmujoco-dev's CMake config names /usr/include/libqhull_r
   libhdf5-dev libsqlite3-dev libceres-dev
 )
 
