@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -19,6 +21,9 @@
 #include "oms/models/box_model.h"
 #include "oms/models/object_catalog.h"
 #include "oms/models/quasi_static_push.h"
+#include "oms/sim/jsonl_log.h"
+#include "oms/sim/truth_comparison.h"
+#include "oms/sim/world.h"
 
 namespace {
 
@@ -220,6 +225,78 @@ void PrintDemoText(const json& demo) {
   }
 }
 
+// runs a scripted scenario; the log goes to a temporary file renamed into place only when the run completes
+json Simulate(const std::string& path, const std::string& world, long long seed, const std::string& log_path) {
+  oms::sim::Scenario s = oms::sim::LoadScenario(path);
+  if (!world.empty()) s.truth = oms::sim::ParseTruthKind(world);
+  if (seed >= 0) s.seed = static_cast<std::uint64_t>(seed);
+  s.Validate();
+  oms::sim::RunSummary r;
+  if (log_path.empty()) {
+    r = oms::sim::RunScripted(s);
+  } else {
+    const std::string tmp = log_path + ".partial";
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) throw std::invalid_argument("--log: cannot write " + tmp);
+      oms::sim::JsonlLog log(out);
+      try {
+        r = oms::sim::RunScripted(s, &log);
+      } catch (...) {
+        out.close();
+        std::filesystem::remove(tmp);
+        throw;
+      }
+      out.flush();
+      if (!out) throw std::runtime_error("--log: write failed on " + tmp);
+    }
+    std::filesystem::rename(tmp, log_path);
+  }
+  const double deg = 180.0 / std::numbers::pi;
+  return {{"scenario", path},
+          {"object", s.object.name},
+          {"world", std::string(oms::sim::TruthKindName(s.truth))},
+          {"seed", s.seed},
+          {"final_pose", {{"x_m", r.final_pose.x()}, {"y_m", r.final_pose.y()}, {"yaw_deg", r.final_pose.theta() * deg}}},
+          {"distance_pushed_m", r.distance_pushed_m},
+          {"yaw_change_deg", r.yaw_change_rad * deg},
+          {"contact_time_s", r.contact_time_s},
+          {"max_tilt_deg", r.max_tilt_rad * deg},
+          {"finger_travel_m", r.finger_travel_m},
+          {"duration_s", static_cast<double>(r.steps) * s.dt_s},
+          {"samples", {{"truth", r.truth_samples}, {"force", r.force_samples}, {"finger", r.finger_samples},
+                       {"camera", r.camera_samples}}},
+          {"log", log_path.empty() ? json(nullptr) : json(log_path)},
+          {"log_records", r.log_records}};
+}
+
+// the three truths on the standard pushes: final poses and their differences
+json BenchTruths() {
+  using oms::sim::TruthKind;
+  const double deg = 180.0 / std::numbers::pi;
+  json cases = json::array();
+  for (const auto& c : oms::sim::StandardPushCases()) {
+    json row = {{"object", c.object}, {"offset_fraction", c.offset_fraction}, {"push_m", c.push_m},
+                {"speed_mps", c.speed_mps}};
+    oms::sim::PushOutcome out[3];
+    const TruthKind kinds[3] = {TruthKind::kEllipsoid, TruthKind::kExact, TruthKind::kMujoco};
+    for (int k = 0; k < 3; ++k) {
+      out[k] = oms::sim::RunPushCase(c, kinds[k]);
+      row[std::string(oms::sim::TruthKindName(kinds[k]))] = {
+          {"x_m", out[k].final_pose.x()}, {"y_m", out[k].final_pose.y()},
+          {"yaw_change_deg", out[k].yaw_change_rad * deg}, {"max_tilt_deg", out[k].max_tilt_rad * deg}};
+    }
+    auto diff = [&](int a, int b) {
+      return json{{"position_mm", 1e3 * (out[a].final_pose.translation() - out[b].final_pose.translation()).norm()},
+                  {"yaw_deg", (out[a].yaw_change_rad - out[b].yaw_change_rad) * deg}};
+    };
+    row["exact_minus_mujoco"] = diff(1, 2);
+    row["exact_minus_ellipsoid"] = diff(1, 0);
+    cases.push_back(row);
+  }
+  return {{"bench", "truths"}, {"cases", cases}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -266,6 +343,21 @@ int main(int argc, char** argv) {
   push->add_option("--duration", duration, "push duration [s] (default 2)");
   push->add_flag("--json", as_json, "print one JSON object");
 
+  std::string scenario_path, world, log_path;
+  long long seed = -1;
+  auto* simulate = app.add_subcommand("simulate", "run a scenario in the simulator (scripted finger path)");
+  simulate->add_option("SCENARIO", scenario_path, "scenario YAML file")->required();
+  simulate->add_option("--world", world, "truth backend: ellipsoid, exact or mujoco (default: the scenario's)")
+      ->check(CLI::IsMember({"ellipsoid", "exact", "mujoco"}));
+  simulate->add_option("--seed", seed, "random seed (default: the scenario's)")->check(CLI::NonNegativeNumber);
+  simulate->add_option("--log", log_path, "write the run as JSON Lines to this file");
+  simulate->add_flag("--json", as_json, "print one JSON object");
+
+  auto* bench = app.add_subcommand("bench", "figures: compare the simulator's truths on standard pushes");
+  std::string bench_what;
+  bench->add_option("WHAT", bench_what, "what to measure: truths")->required()->check(CLI::IsMember({"truths"}));
+  bench->add_flag("--json", as_json, "print one JSON object");
+
   auto* demo = app.add_subcommand("demo", "the main job: the box model on the built-in catalog");
   demo->add_flag("--json", as_json, "print one JSON object");
 
@@ -288,6 +380,10 @@ int main(int argc, char** argv) {
       out = {{"objects", list}};
     } else if (*demo) {
       out = Demo();
+    } else if (*bench) {
+      out = BenchTruths();
+    } else if (*simulate) {
+      out = Simulate(scenario_path, world, seed, log_path);
     } else {
       const BoxModel model(oms::models::ResolveObject(object));
       if (*describe) {

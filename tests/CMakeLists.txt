@@ -11,7 +11,12 @@ foreach(src IN LISTS OMS_TEST_SOURCES)
   if(src MATCHES "/cli/")
     add_dependencies(${name} oms_cli)  # only the program's own tests need the program built
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
+  if(name MATCHES "_slow_test$")
+    # long scenario runs: in the main suite, not in the sanitizer pass
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS slow)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
+  endif()
 endforeach()
 
 # a separate project that consumes the installed package with find_package(oms)

@@ -141,6 +141,48 @@ TEST(Cli, DemoRunsTheMainJobAndItsChecksAgree) {
   }
 }
 
+TEST(Cli, SimulateReportsTheContractFieldsAndWritesALog) {
+  const std::string scenario = std::string(OMS_SOURCE_DIR) + "/examples/scenarios/push_ellipsoid.yaml";
+  const std::string log = Scratch("run.jsonl");
+  const json j = Json("simulate " + scenario + " --seed 5 --log " + log + " --json");
+  EXPECT_EQ(j["world"], "ellipsoid");
+  EXPECT_EQ(j["seed"], 5);
+  EXPECT_NEAR(j["final_pose"]["x_m"].get<double>(), 0.8006, 1e-3);
+  EXPECT_NEAR(j["final_pose"]["yaw_deg"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["distance_pushed_m"].get<double>(), 0.2006, 1e-3);
+  EXPECT_GT(j["contact_time_s"].get<double>(), 10.0);
+  EXPECT_EQ(j["samples"]["truth"], 11000);
+  EXPECT_NEAR(j["samples"]["force"].get<double>(), 1100, 2);
+  std::ifstream in(log);
+  std::string first;
+  std::getline(in, first);
+  const json header = json::parse(first);
+  EXPECT_EQ(header["type"], "header");
+  EXPECT_EQ(header["seed"], 5);
+  int lines = 1;
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_EQ(lines, j["log_records"].get<int>());
+  std::remove(log.c_str());
+  // the truth can be chosen on the command line
+  EXPECT_EQ(Json("simulate " + scenario + " --world exact --json")["world"], "exact");
+}
+
+TEST(Cli, SimulateFailuresLeaveNoPartialLog) {
+  const std::string bad = Scratch("bad_scenario.yaml");
+  std::ofstream(bad) << "object: ice-tea\nfinger: {height_m: 0.05, start_m: [0, 0]}\npath: [{to_m: [1, 0], speed_mps: 0.1}]\n";
+  const std::string log = Scratch("never.jsonl");
+  const CliRun r = Oms("simulate " + bad + " --log " + log + " --json");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_THAT(r.err, HasSubstr("starts inside the object"));
+  EXPECT_FALSE(std::ifstream(log).good());
+  EXPECT_FALSE(std::ifstream(log + ".partial").good());
+  const CliRun unwritable = Oms("simulate " + std::string(OMS_SOURCE_DIR) +
+                                "/examples/scenarios/push_ellipsoid.yaml --log /nonexistent/dir/x.jsonl --json");
+  EXPECT_EQ(unwritable.status, 1);
+  EXPECT_THAT(unwritable.err, HasSubstr("cannot write"));
+  std::remove(bad.c_str());
+}
+
 TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
   struct Case {
     std::string args;
@@ -163,6 +205,9 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"limit-surface ice-tea --grid 0 --json", 1, "--grid"},
       {"frobnicate", 2, "subcommand"},
       {"", 2, "subcommand"},
+      {"simulate /nonexistent.yaml --json", 1, "cannot open scenario file"},
+      {"simulate " + std::string(OMS_SOURCE_DIR) + "/examples/scenarios/push_ellipsoid.yaml --world bullet --json", 2, "bullet"},
+      {"bench nothing --json", 2, "nothing"},
   };
   for (const auto& c : cases) {
     const CliRun r = Oms(c.args);

@@ -1,0 +1,78 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "oms/geometry/polygon.h"
+#include "oms/mechanics/ellipsoidal_limit_surface.h"
+#include "oms/mechanics/planar_sliding.h"
+#include "oms/models/box_model.h"
+#include "oms/sim/sliding_physics.h"
+#include "oms/sim/truth_backend.h"
+
+namespace oms::sim {
+
+/// Options of the quasi-static truths. Every field has a default.
+struct QuasiStaticOptions {
+  /// Break-away: when the object starts from rest the finger force peaks at the static-friction load and decays to
+  /// the kinetic one over this sliding distance of the contact point [m] (fig. 4.3, green). 0 disables the peak.
+  double breakaway_length_m = 0.001;
+  /// An external force beyond the friction limit moves the object at (|f| − f_lim)/damping [m/s] (quasi-static
+  /// objects have no inertia, so a force perturbation needs a velocity scale) [N·s/m].
+  double external_force_damping_Nspm = 20.0;
+  /// Distance under which the finger counts as touching [m].
+  double touch_tolerance_m = 1e-6;
+
+  /// @throws std::invalid_argument naming the field and value.
+  void Validate() const;
+};
+
+/// The ellipsoidal limit surface with the finger's kinetic friction: the controller's own model (seed eq. 4.22–4.25).
+/// The sliding load is on the kinetic ellipsoid; the break-away load is that load scaled by μs/μk of the table.
+class EllipsoidSlidingPhysics final : public SlidingPhysics {
+ public:
+  explicit EllipsoidSlidingPhysics(const models::BoxModel& model);
+  ContactSolution Solve(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_C_O,
+                        const Eigen::Vector2d& v_F_O) override;
+  double f_max_kinetic() const override { return limit_surface_.f_max(); }
+  double static_to_kinetic() const override { return static_to_kinetic_; }
+
+ private:
+  mechanics::EllipsoidalLimitSurface limit_surface_;
+  mechanics::PlanarSlidingModel sliding_;
+  double mu_finger_;
+  double static_to_kinetic_;
+};
+
+/// A quasi-static world for a box: the finger sphere touches the box's sides (contact found with the finger radius
+/// against the outline), and while it presses, the object moves with the twist its SlidingPhysics gives; any
+/// penetration left by the finite step is removed by translating the object along the contact normal, so the
+/// finger never ends a step inside the box. No inertia: the object stops when the finger stops pressing.
+class QuasiStaticTruth final : public TruthBackend {
+ public:
+  QuasiStaticTruth(std::string name, const models::BoxModel& model, std::unique_ptr<SlidingPhysics> physics,
+                   const QuasiStaticOptions& options = {});
+
+  std::string_view name() const override { return name_; }
+  void Reset(const geometry::Pose2& X_WO) override;
+  void Step(const FingerState& finger, double dt) override;
+  const TruthState& state() const override { return state_; }
+  void Displace(const geometry::Pose2& X_WO) override;
+  void SetExternalForce(const Eigen::Vector2d& f_W) override { f_ext_W_ = f_W; }
+
+ private:
+  // signed distance of the finger centre to the outline (negative inside) and the nearest boundary point
+  geometry::BoundaryPoint Nearest(const Eigen::Vector2d& p_WF) const;
+  void RemovePenetration(const Eigen::Vector2d& p_WF, double radius);
+
+  std::string name_;
+  geometry::Polygon outline_O_;
+  double height_m_;
+  std::unique_ptr<SlidingPhysics> physics_;
+  QuasiStaticOptions options_;
+  TruthState state_;
+  Eigen::Vector2d f_ext_W_ = Eigen::Vector2d::Zero();
+  double slid_since_rest_m_ = 0.0;
+};
+
+}  // namespace oms::sim

@@ -1,0 +1,150 @@
+#include "oms/sim/quasi_static_truth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace oms::sim {
+namespace {
+
+Eigen::Vector3d Lift(const Eigen::Vector2d& v, double z = 0.0) { return {v.x(), v.y(), z}; }
+
+}  // namespace
+
+void QuasiStaticOptions::Validate() const {
+  auto fail = [](const char* field, double v, const char* rule) {
+    std::ostringstream s;
+    s << "quasi_static." << field << " must be " << rule << ", got " << v;
+    throw std::invalid_argument(s.str());
+  };
+  if (!std::isfinite(breakaway_length_m) || breakaway_length_m < 0) fail("breakaway_length_m", breakaway_length_m, ">= 0");
+  if (!std::isfinite(external_force_damping_Nspm) || external_force_damping_Nspm <= 0) {
+    fail("external_force_damping_Nspm", external_force_damping_Nspm, "> 0");
+  }
+  if (!std::isfinite(touch_tolerance_m) || touch_tolerance_m < 0) fail("touch_tolerance_m", touch_tolerance_m, ">= 0");
+}
+
+EllipsoidSlidingPhysics::EllipsoidSlidingPhysics(const models::BoxModel& model)
+    : limit_surface_(model.limit_surface()),
+      sliding_(model.limit_surface()),
+      mu_finger_(model.params().mu_finger.mu_kinetic),
+      static_to_kinetic_(model.params().mu_table.mu_kinetic > 0
+                             ? model.params().mu_table.mu_static / model.params().mu_table.mu_kinetic
+                             : 1.0) {}
+
+ContactSolution EllipsoidSlidingPhysics::Solve(const geometry::Pose2& /*X_WO*/, const Eigen::Vector2d& p_OC,
+                                               const Eigen::Vector2d& n_C_O, const Eigen::Vector2d& v_F_O) {
+  const mechanics::PushResult push = sliding_.CalcPush(p_OC, n_C_O, v_F_O, mu_finger_);
+  ContactSolution s;
+  s.mode = push.mode;
+  if (push.mode == mechanics::ContactMode::kSeparating) return s;
+  s.V_WO_O = push.V_WO_O;
+  s.v_slip_O = push.v_slip_O;
+  // the load on the surface for this twist; its force part is the finger's force (F_O = C F_C)
+  if (push.V_WO_O.vector().squaredNorm() > 0.0) s.F_C_O = limit_surface_.CalcWrench(push.V_WO_O).f;
+  s.F_static_C_O = static_to_kinetic_ * s.F_C_O;
+  return s;
+}
+
+QuasiStaticTruth::QuasiStaticTruth(std::string name, const models::BoxModel& model,
+                                   std::unique_ptr<SlidingPhysics> physics, const QuasiStaticOptions& options)
+    : name_(std::move(name)),
+      outline_O_(model.support_O()),
+      height_m_(model.params().dimensions_m.z()),
+      physics_(std::move(physics)),
+      options_(options) {
+  options_.Validate();
+  if (!physics_) throw std::invalid_argument("QuasiStaticTruth needs a SlidingPhysics");
+}
+
+void QuasiStaticTruth::Reset(const geometry::Pose2& X_WO) {
+  state_ = TruthState{};
+  state_.X_WO = X_WO;
+  f_ext_W_.setZero();
+  slid_since_rest_m_ = 0.0;
+}
+
+void QuasiStaticTruth::Displace(const geometry::Pose2& X_WO) {
+  state_.X_WO = X_WO;
+  state_.object_moving = false;
+  slid_since_rest_m_ = 0.0;
+}
+
+geometry::BoundaryPoint QuasiStaticTruth::Nearest(const Eigen::Vector2d& p_WF) const {
+  return outline_O_.NearestBoundaryPoint(state_.X_WO.TransformToChild(p_WF));
+}
+
+void QuasiStaticTruth::RemovePenetration(const Eigen::Vector2d& p_WF, double radius) {
+  const geometry::BoundaryPoint bp = Nearest(p_WF);
+  const double signed_distance = bp.inside ? -bp.distance : bp.distance;
+  const double depth = radius - signed_distance;
+  if (depth <= 0.0) return;
+  // move the object away from the finger along the inward normal (−outward) by the depth
+  const Eigen::Vector2d d_W = state_.X_WO.RotateToParent(-bp.normal) * depth;
+  state_.X_WO = state_.X_WO.Translated(d_W);
+}
+
+void QuasiStaticTruth::Step(const FingerState& finger, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("step dt must be > 0");
+  const Eigen::Vector3d p_end_W = finger.p_WF + finger.v_WF * dt;
+  const bool at_side_height = p_end_W.z() >= 0.0 && p_end_W.z() <= height_m_;
+  bool pushed = false;
+  state_.in_contact = false;
+  state_.f_W.setZero();
+  state_.mode = mechanics::ContactMode::kSeparating;
+  state_.slip_speed_mps = 0.0;
+
+  if (at_side_height) {
+    // contact: the finger sphere against the outline, evaluated where the finger ends the step
+    const geometry::BoundaryPoint bp = Nearest(p_end_W.head<2>());
+    const double signed_distance = bp.inside ? -bp.distance : bp.distance;
+    const double depth = finger.radius_m - signed_distance;
+    if (depth > -options_.touch_tolerance_m) {
+      state_.in_contact = true;
+      const Eigen::Vector2d n_in_O = -bp.normal;
+      const Eigen::Vector2d v_F_O = state_.X_WO.RotateToChild(finger.v_WF.head<2>());
+      const double v_n = v_F_O.dot(n_in_O);
+      state_.p_WC = Lift(state_.X_WO * bp.point, p_end_W.z());
+      if (depth > 0.0 && v_n > 0.0) {
+        const ContactSolution sol = physics_->Solve(state_.X_WO, bp.point, n_in_O, v_F_O);
+        if (sol.mode != mechanics::ContactMode::kSeparating) {
+          // the part of the step the finger spends pressing, then the object follows the contact point
+          const double t_contact = std::min(dt, depth / v_n);
+          const geometry::Pose2 X_WO_before = state_.X_WO;
+          state_.X_WO = state_.X_WO.Integrate(sol.V_WO_O, t_contact);
+          // the finger force: the break-away peak decays to the kinetic load as the contact slides
+          const double w = options_.breakaway_length_m > 0.0
+                               ? std::exp(-slid_since_rest_m_ / options_.breakaway_length_m)
+                               : 0.0;
+          const Eigen::Vector2d F_C_O = sol.F_C_O + w * (sol.F_static_C_O - sol.F_C_O);
+          state_.f_W = Lift(X_WO_before.RotateToParent(F_C_O));
+          state_.mode = sol.mode;
+          state_.slip_speed_mps = sol.v_slip_O.norm();
+          slid_since_rest_m_ += sol.V_WO_O.VelocityAt(bp.point).norm() * t_contact;
+          pushed = true;
+        }
+      }
+    }
+  }
+
+  // an external force beyond the friction limit drags the object (quasi-static: velocity ∝ excess force)
+  const double f_ext = f_ext_W_.norm();
+  if (f_ext > 0.0) {
+    const double limit = physics_->f_max_kinetic() * (state_.object_moving || pushed ? 1.0 : physics_->static_to_kinetic());
+    const double excess = f_ext - limit;
+    if (excess > 0.0) {
+      const Eigen::Vector2d v_W = f_ext_W_ / f_ext * (excess / options_.external_force_damping_Nspm);
+      state_.X_WO = state_.X_WO.Translated(v_W * dt);
+      pushed = true;
+    }
+  }
+
+  // the finger never ends a step inside the object
+  if (at_side_height) RemovePenetration(p_end_W.head<2>(), finger.radius_m);
+
+  state_.object_moving = pushed;
+  if (!pushed) slid_since_rest_m_ = 0.0;
+}
+
+}  // namespace oms::sim

@@ -1,0 +1,151 @@
+#include "oms/sim/quasi_static_truth.h"
+
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "oms/models/object_catalog.h"
+#include "oms/models/quasi_static_push.h"
+#include "oms/sim/finger.h"
+
+namespace oms::sim {
+namespace {
+
+using models::BoxModel;
+using models::FindCatalogObject;
+
+std::unique_ptr<QuasiStaticTruth> EllipsoidTruth(const BoxModel& m, QuasiStaticOptions opt = {}) {
+  return std::make_unique<QuasiStaticTruth>("ellipsoid", m, std::make_unique<EllipsoidSlidingPhysics>(m), opt);
+}
+
+// signed distance from the finger centre to the object's outline in W (negative inside)
+double SignedDistance(const BoxModel& m, const geometry::Pose2& X_WO, const Eigen::Vector3d& p_WF) {
+  const auto bp = m.support_O().NearestBoundaryPoint(X_WO.Inverse() * Eigen::Vector2d(p_WF.head<2>()));
+  return bp.inside ? -bp.distance : bp.distance;
+}
+
+struct PushRun {
+  TruthState final;
+  double min_clearance = 1e9;  // min over steps of (signed distance − radius)
+  double contact_time = 0;
+  double max_force = 0;
+  double first_force = 0;
+};
+
+PushRun Push(const BoxModel& m, TruthBackend& truth, const geometry::Pose2& X_WO0, const Eigen::Vector3d& p_WF0,
+         const Eigen::Vector3d& v_WF, double duration, double radius = 0.01, double dt = 0.001) {
+  FingerParams fp;
+  fp.radius_m = radius;
+  fp.time_constant_s = 0.0;
+  Finger finger(fp, p_WF0);
+  truth.Reset(X_WO0);
+  PushRun r;
+  const int steps = static_cast<int>(std::lround(duration / dt));
+  for (int k = 0; k < steps; ++k) {
+    const FingerState s = finger.Step(v_WF, dt);
+    truth.Step(s, dt);
+    r.min_clearance = std::min(r.min_clearance, SignedDistance(m, truth.state().X_WO, finger.state().p_WF) - radius);
+    if (truth.state().in_contact) r.contact_time += dt;
+    const double f = truth.state().f_W.norm();
+    if (f > 0 && r.first_force == 0) r.first_force = f;
+    r.max_force = std::max(r.max_force, f);
+  }
+  r.final = truth.state();
+  return r;
+}
+
+TEST(QuasiStaticTruth, StraightPushThroughTheCentreOfPressure) {
+  const BoxModel m(*FindCatalogObject("ice-tea"));
+  auto truth = EllipsoidTruth(m);
+  // finger 5 mm from the −x face, 2 cm/s for 10.25 s: 20 cm of pushing after touching
+  const Eigen::Vector3d p0(0.6 - 0.045 - 0.01 - 0.005, 0.0, 0.05);
+  const PushRun r = Push(m, *truth, geometry::Pose2(0.6, 0.0, 0.0), p0, {0.02, 0, 0}, 10.25);
+  EXPECT_NEAR(r.final.X_WO.x(), 0.8, 1e-6);
+  EXPECT_NEAR(r.final.X_WO.y(), 0.0, 1e-12);
+  EXPECT_NEAR(r.final.X_WO.theta(), 0.0, 1e-12);
+  EXPECT_NEAR(r.contact_time, 10.0, 0.002);
+  EXPECT_GT(r.min_clearance, -1e-9) << "the finger never ends a step inside the box";
+  // sliding force: f_max (kinetic) in pure translation; the first contact shows the break-away peak μs/μk higher
+  EXPECT_NEAR(r.final.f_W.x(), m.limit_surface().f_max(), 1e-9);
+  EXPECT_NEAR(r.first_force, m.limit_surface().f_max() * 0.298 / 0.269, 0.02 * r.first_force);
+  EXPECT_NEAR(r.max_force, r.first_force, 1e-12);
+}
+
+TEST(QuasiStaticTruth, EllipsoidTruthReproducesTheModelRollout) {
+  // with a vanishing finger radius the truth and the model's own open-loop prediction are the same computation
+  const BoxModel m(*FindCatalogObject("coffee"));
+  QuasiStaticOptions opt;
+  opt.breakaway_length_m = 0.0;
+  auto truth = EllipsoidTruth(m, opt);
+  const double r_f = 1e-6;
+  const Eigen::Vector3d p0(-0.031 - r_f, 0.01, 0.05);
+  const PushRun r = Push(m, *truth, geometry::Pose2(), p0, {0.05, 0, 0}, 1.0, r_f);
+  // compare after the same 1 s of finger motion
+  models::PushRolloutOptions o;
+  o.duration_s = 1.0;
+  const models::PushRollout model1 = models::RollOutStraightPush(m, geometry::Pose2(), models::Face::kNegX, 0.01, {0.05, 0.0}, o);
+  EXPECT_NEAR(r.final.X_WO.x(), model1.X_WO_final.x(), 1e-4);
+  EXPECT_NEAR(r.final.X_WO.y(), model1.X_WO_final.y(), 1e-4);
+  EXPECT_NEAR(r.final.X_WO.theta(), model1.X_WO_final.theta(), 2e-3);
+  EXPECT_LT(r.final.X_WO.theta(), -0.1);  // contact at +y pushing +x: clockwise
+}
+
+TEST(QuasiStaticTruth, CornerContactPushesWithoutPenetration) {
+  const BoxModel m(*FindCatalogObject("ice-tea"));
+  auto truth = EllipsoidTruth(m);
+  // aim the finger centre at the −x,−y corner along +x, 5 mm below the corner's y
+  const Eigen::Vector3d p0(-0.08, -0.045 - 0.005, 0.05);
+  const PushRun r = Push(m, *truth, geometry::Pose2(), p0, {0.02, 0, 0}, 3.0);
+  EXPECT_GT(r.contact_time, 0.1);
+  EXPECT_GT(r.min_clearance, -1e-9);
+  EXPECT_GT(r.final.X_WO.translation().norm(), 0.005);
+  EXPECT_GT(r.final.X_WO.theta(), 0.0) << "a push below the centre line turns the box counter-clockwise";
+}
+
+TEST(QuasiStaticTruth, FingerAboveTheBoxDoesNotTouchIt) {
+  const BoxModel m(*FindCatalogObject("coffee"));  // 0.18 m tall
+  auto truth = EllipsoidTruth(m);
+  const PushRun r = Push(m, *truth, geometry::Pose2(), {-0.1, 0.0, 0.25}, {0.05, 0, 0}, 4.0);
+  EXPECT_EQ(r.contact_time, 0.0);
+  EXPECT_EQ(r.final.X_WO.translation(), Eigen::Vector2d::Zero());
+}
+
+TEST(QuasiStaticTruth, DisplacedOntoTheFingerIsPushedOffIt) {
+  const BoxModel m(*FindCatalogObject("ice-tea"));
+  auto truth = EllipsoidTruth(m);
+  truth->Reset(geometry::Pose2());
+  FingerState still;
+  still.p_WF = {-0.05, 0.0, 0.05};  // 5 mm outside the −x face
+  still.radius_m = 0.01;
+  truth->Displace(geometry::Pose2(-0.003, 0.0, 0.0));  // the face moves to x = −0.048: 8 mm of the radius overlaps
+  truth->Step(still, 0.001);
+  EXPECT_NEAR(SignedDistance(m, truth->state().X_WO, still.p_WF), 0.01, 1e-12);
+  EXPECT_NEAR(truth->state().X_WO.x(), -0.05 + 0.01 + 0.045, 1e-12);
+}
+
+TEST(QuasiStaticTruth, ExternalForceMovesTheObjectOnlyBeyondFriction) {
+  const BoxModel m(*FindCatalogObject("ice-tea"));
+  auto truth = EllipsoidTruth(m);
+  truth->Reset(geometry::Pose2());
+  FingerState away;
+  away.p_WF = {-1.0, 0.0, 0.05};
+  const double f_static = m.limit_surface().f_max() * 0.298 / 0.269;
+  truth->SetExternalForce({0.0, 0.9 * f_static});
+  for (int k = 0; k < 100; ++k) truth->Step(away, 0.001);
+  EXPECT_EQ(truth->state().X_WO.y(), 0.0);
+  truth->SetExternalForce({0.0, f_static + 1.0});  // 1 N beyond: 1/20 m/s at the default damping
+  truth->Step(away, 0.001);
+  EXPECT_NEAR(truth->state().X_WO.y(), 0.05 * 0.001, 1e-12);
+  EXPECT_TRUE(truth->state().object_moving);
+}
+
+TEST(QuasiStaticTruth, RejectsBadOptions) {
+  const BoxModel m(*FindCatalogObject("ice-tea"));
+  QuasiStaticOptions opt;
+  opt.external_force_damping_Nspm = 0.0;
+  EXPECT_THROW(EllipsoidTruth(m, opt), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace oms::sim
