@@ -28,7 +28,7 @@ PushRollout RollOutStraightPush(const BoxModel& model, const geometry::Pose2& X_
   const int steps = static_cast<int>(std::ceil(options.duration_s / options.dt_s - 1e-9));
   for (int k = 0; k < steps; ++k) {
     // where the finger touches the face: its position in O projected on the face line
-    const Eigen::Vector2d p_OF = X_WO.Inverse() * p_WF;
+    const Eigen::Vector2d p_OF = X_WO.TransformToChild(p_WF);
     const double s = t_O.dot(p_OF - face_centre_O);
     if (std::abs(s) > half_width) {
       r.contact_lost = true;
