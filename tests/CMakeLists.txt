@@ -6,6 +6,7 @@ file(GLOB_RECURSE OMS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 foreach(src IN LISTS OMS_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE oms GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json oms_build_flags)
   target_compile_definitions(${name} PRIVATE OMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OMS_CLI="$<TARGET_FILE:oms_cli>")
   if(src MATCHES "/cli/")

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include "internal/format.h"
 #include "oms/mechanics/coulomb_friction.h"
 
 namespace oms::internal {
@@ -116,11 +117,7 @@ class YamlReader {
     }
   }
 
-  static std::string Str(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-  }
+  static std::string Str(double v) { return internal::Str(v); }
 
  private:
   std::string source_;

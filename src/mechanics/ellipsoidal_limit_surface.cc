@@ -9,15 +9,12 @@
 
 #include "oms/mechanics/pressure_distribution.h"
 
+#include "internal/format.h"
+
 namespace oms::mechanics {
 namespace {
 
-std::string Str(double value) {
-  std::ostringstream out;
-  out.precision(12);
-  out << value;
-  return out.str();
-}
+using internal::Str;
 
 void CheckPositive(const char* where, const char* name, double value) {
   if (!std::isfinite(value) || value <= 0.0) {

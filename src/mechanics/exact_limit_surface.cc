@@ -11,15 +11,12 @@
 
 #include <Eigen/Core>
 
+#include "internal/format.h"
+
 namespace oms::mechanics {
 namespace {
 
-std::string Str(double value) {
-  std::ostringstream out;
-  out.precision(12);
-  out << value;
-  return out.str();
-}
+using internal::Str;
 
 }  // namespace
 

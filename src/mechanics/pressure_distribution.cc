@@ -8,15 +8,12 @@
 
 #include <Eigen/Dense>
 
+#include "internal/format.h"
+
 namespace oms::mechanics {
 namespace {
 
-std::string Str(double value) {
-  std::ostringstream out;
-  out.precision(12);
-  out << value;
-  return out.str();
-}
+using internal::Str;
 
 std::string Str(const Eigen::Vector2d& p) { return "(" + Str(p.x()) + ", " + Str(p.y()) + ")"; }
 

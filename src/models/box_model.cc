@@ -7,6 +7,8 @@
 
 #include "oms/mechanics/pressure_distribution.h"
 
+#include "internal/format.h"
+
 namespace oms::models {
 namespace {
 
@@ -34,11 +36,7 @@ mechanics::EllipsoidalLimitSurface MakeLimitSurface(const BoxParams& p, const ge
   return mechanics::EllipsoidalLimitSurface::ForPressure(pressure, mu);
 }
 
-std::string Str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using internal::Str;
 
 }  // namespace
 

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "internal/format.h"
+
 namespace oms::models {
 namespace {
 
@@ -11,11 +13,7 @@ namespace {
   throw std::invalid_argument("object '" + name + "': " + what);
 }
 
-std::string Str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using internal::Str;
 
 }  // namespace
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "internal/format.h"
+
 namespace oms::sim {
 namespace {
 
@@ -16,11 +18,7 @@ std::uint64_t Mix(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-std::string Str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using internal::Str;
 
 }  // namespace
 

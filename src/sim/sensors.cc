@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "internal/format.h"
+
 namespace oms::sim {
 namespace {
 
@@ -14,11 +16,7 @@ constexpr double kClockTolerance_s = 1e-9;
 // the camera's frame rate is bounded so the ring of frames in flight stays small
 constexpr double kMaxCameraFps = 1000.0;
 
-std::string Str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using internal::Str;
 
 [[noreturn]] void Fail(const char* field, const char* rule, double value) {
   throw std::invalid_argument(std::string(field) + " " + rule + ", got " + Str(value));

@@ -13,6 +13,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include "oms/mechanics/pressure_distribution.h"
 
 namespace oms::mechanics {
@@ -23,15 +25,7 @@ using geometry::Twist2;
 using geometry::Wrench2;
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string ThrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
+using oms::testing::ThrownMessage;
 
 // ∫∫|r − p| dA over a polygon by a signed triangle fan from p, each triangle integrated in polar coordinates as
 // ∫ R(θ)³/3 dθ with composite 5-point Gauss–Legendre; independent of the library's closed-form edge integral

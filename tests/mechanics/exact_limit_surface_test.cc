@@ -8,6 +8,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include "oms/geometry/polygon.h"
 #include "oms/mechanics/ellipsoidal_limit_surface.h"
 #include "oms/mechanics/pressure_distribution.h"
@@ -20,15 +22,7 @@ using geometry::Twist2;
 using geometry::Wrench2;
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string ThrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
+using oms::testing::ThrownMessage;
 
 Twist2 RandomTwist(std::mt19937_64& rng, double c) {
   std::normal_distribution<double> gauss(0.0, 1.0);

@@ -8,21 +8,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 namespace oms::mechanics {
 namespace {
 
 using geometry::Polygon;
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string ThrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
+using oms::testing::ThrownMessage;
 
 double Sum(const std::vector<double>& v) {
   double s = 0.0;

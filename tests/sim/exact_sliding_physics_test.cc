@@ -11,6 +11,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include "oms/geometry/polygon.h"
 #include "oms/mechanics/contact_kinematics_solver.h"
 #include "oms/mechanics/ellipsoidal_limit_surface.h"
@@ -45,14 +47,7 @@ ExactSlidingPhysics Physics(FrictionCoefficients finger, PressureDistribution pr
   return ExactSlidingPhysics(std::move(pressure), std::move(table), finger);
 }
 
-std::string ThrownMessage(const auto& fn) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "no exception";
-}
+using oms::testing::ThrownMessage;
 
 // the finger pushes on the face x = −l/2, inward normal +x
 const Eigen::Vector2d kNormal(1.0, 0.0);

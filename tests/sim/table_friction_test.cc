@@ -8,6 +8,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 namespace oms::sim {
 namespace {
 
@@ -15,14 +17,7 @@ using geometry::Polygon;
 using mechanics::FrictionCoefficients;
 using ::testing::HasSubstr;
 
-std::string ThrownMessage(const auto& fn) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "no exception";
-}
+using oms::testing::ThrownMessage;
 
 TEST(TableFrictionTest, UniformTableGivesTheDefaultEverywhere) {
   const TableFriction table({0.3, 0.25});
