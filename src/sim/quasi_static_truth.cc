@@ -10,6 +10,9 @@ namespace {
 
 Eigen::Vector3d Lift(const Eigen::Vector2d& v, double z = 0.0) { return {v.x(), v.y(), z}; }
 
+// a penetration below this is rounding, not an artefact [m]
+constexpr double kPenetrationTolerance = 1e-12;
+
 }  // namespace
 
 void QuasiStaticOptions::Validate() const {
@@ -51,6 +54,7 @@ QuasiStaticTruth::QuasiStaticTruth(std::string name, const models::BoxModel& mod
                                    std::unique_ptr<SlidingPhysics> physics, const QuasiStaticOptions& options)
     : name_(std::move(name)),
       outline_O_(model.support_O()),
+      convex_(outline_O_.IsConvex()),
       height_m_(model.params().dimensions_m.z()),
       physics_(std::move(physics)),
       options_(options) {
@@ -90,6 +94,11 @@ void QuasiStaticTruth::Step(const FingerState& finger, double dt) {
   const Eigen::Vector3d p_end_W = finger.p_WF + finger.v_WF * dt;
   const bool at_side_height = p_end_W.z() >= 0.0 && p_end_W.z() <= height_m_;
   bool pushed = false;
+  // the contact feature found at the step's start pose (a point of the outline and its outward normal)
+  bool have_feature = false, feature_on_edge = false;
+  int feature_edge = -1;
+  Eigen::Vector2d feature_point_O = Eigen::Vector2d::Zero(), feature_normal_O = Eigen::Vector2d::Zero();
+  double start_depth = -1.0;
   state_.in_contact = false;
   state_.f_W.setZero();
   state_.mode = mechanics::ContactMode::kSeparating;
@@ -100,6 +109,12 @@ void QuasiStaticTruth::Step(const FingerState& finger, double dt) {
     const geometry::BoundaryPoint bp = Nearest(p_end_W.head<2>());
     const double signed_distance = bp.inside ? -bp.distance : bp.distance;
     const double depth = finger.radius_m - signed_distance;
+    have_feature = true;
+    feature_point_O = bp.point;
+    feature_normal_O = bp.normal;
+    feature_edge = bp.edge;
+    feature_on_edge = bp.edge_param > 0.0 && bp.edge_param < 1.0;
+    start_depth = depth;
     if (depth > -options_.touch_tolerance_m) {
       state_.in_contact = true;
       const Eigen::Vector2d n_in_O = -bp.normal;
@@ -140,8 +155,31 @@ void QuasiStaticTruth::Step(const FingerState& finger, double dt) {
     }
   }
 
-  // the finger never ends a step inside the object
-  if (at_side_height) RemovePenetration(p_end_W.head<2>(), finger.radius_m);
+  // the finger never ends a step inside the object. A convex outline lies inside the half-plane of the feature
+  // found above, so when the finger clears that half-plane it clears the whole outline and no new query is needed
+  if (at_side_height) {
+    bool clear = false;
+    if (have_feature && convex_) {
+      if (!pushed) {
+        clear = start_depth <= kPenetrationTolerance;
+      } else {
+        const Eigen::Vector2d p_OF = state_.X_WO.TransformToChild(p_end_W.head<2>());
+        const double depth = finger.radius_m - (p_OF - feature_point_O).dot(feature_normal_O);
+        clear = depth <= kPenetrationTolerance;
+        if (!clear && feature_on_edge) {
+          // still facing the interior of the same edge: its line is the nearest boundary, so the residual depth is
+          // exactly this and the object moves back along the edge normal (what RemovePenetration would do)
+          const Eigen::Vector2d a = outline_O_.vertex(feature_edge), e = outline_O_.vertex(feature_edge + 1) - a;
+          const double u = (p_OF - a).dot(e) / e.squaredNorm();
+          if (u > 0.0 && u < 1.0 && depth < finger.radius_m) {
+            state_.X_WO = state_.X_WO.Translated(state_.X_WO.RotateToParent(-feature_normal_O) * depth);
+            clear = true;
+          }
+        }
+      }
+    }
+    if (!clear) RemovePenetration(p_end_W.head<2>(), finger.radius_m);
+  }
 
   state_.object_moving = pushed;
   if (!pushed) slid_since_rest_m_ = 0.0;

@@ -67,6 +67,7 @@ class QuasiStaticTruth final : public TruthBackend {
 
   std::string name_;
   geometry::Polygon outline_O_;
+  bool convex_;
   double height_m_;
   std::unique_ptr<SlidingPhysics> physics_;
   QuasiStaticOptions options_;
