@@ -41,8 +41,11 @@ endif()
 file(GLOB_RECURSE OMS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cc)
 add_library(oms ${OMS_SOURCES})
 add_library(oms::oms ALIAS oms)
+# the version header comes from project(VERSION): one place to bump it
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/oms/version.h @ONLY)
 target_include_directories(oms PRIVATE ${PROJECT_SOURCE_DIR}/src PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(oms PUBLIC Eigen3::Eigen PRIVATE yaml-cpp mujoco::mujoco $<BUILD_INTERFACE:oms_build_flags>)
 set_target_properties(oms PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME oms)
@@ -66,6 +69,7 @@ install(TARGETS oms EXPORT omsTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS oms_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/oms DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/oms/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/oms)
 install(EXPORT omsTargets NAMESPACE oms:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/oms)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/omsConfig.cmake.in ${PROJECT_BINARY_DIR}/omsConfig.cmake

@@ -13,6 +13,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include "oms/geometry/polygon.h"
 #include "oms/mechanics/ellipsoidal_limit_surface.h"
 #include "oms/mechanics/exact_limit_surface.h"
@@ -47,19 +49,8 @@ class AnisotropicEllipsoid final : public LimitSurface {
   double fx_, fy_, m_;
 };
 
-struct FaceContact {
-  Eigen::Vector2d p_OC;
-  Eigen::Vector2d n_C_O;
-};
-
-FaceContact ContactOnFace(double lx, double ly, int face, double u) {
-  switch (face) {
-    case 0: return {{lx / 2, u * ly / 2}, {-1, 0}};
-    case 1: return {{u * lx / 2, ly / 2}, {0, -1}};
-    case 2: return {{-lx / 2, u * ly / 2}, {1, 0}};
-    default: return {{u * lx / 2, -ly / 2}, {0, 1}};
-  }
-}
+using oms::testing::ContactOnFace;
+using oms::testing::FaceContact;
 
 Eigen::Vector2d RandomVelocity(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> ang(-std::numbers::pi, std::numbers::pi), speed(0.001, 0.5);

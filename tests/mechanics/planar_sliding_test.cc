@@ -11,6 +11,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include "oms/geometry/pose2.h"
 #include "oms/geometry/wrench2.h"
 #include "oms/mechanics/ellipsoidal_limit_surface.h"
@@ -22,21 +24,8 @@ using ::testing::HasSubstr;
 
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-// a contact on a face of an lx × ly rectangle centred at O: point and inward normal
-struct FaceContact {
-  Eigen::Vector2d p_OC;
-  Eigen::Vector2d n_C_O;
-};
-
-// face 0..3 = +x, +y, −x, −y; u ∈ [−1, 1] runs along the face, corners included
-FaceContact ContactOnFace(double lx, double ly, int face, double u) {
-  switch (face) {
-    case 0: return {{lx / 2, u * ly / 2}, {-1, 0}};
-    case 1: return {{u * lx / 2, ly / 2}, {0, -1}};
-    case 2: return {{-lx / 2, u * ly / 2}, {1, 0}};
-    default: return {{u * lx / 2, -ly / 2}, {0, 1}};
-  }
-}
+using oms::testing::ContactOnFace;
+using oms::testing::FaceContact;
 
 // random rectangle, friction, weight; the model from the rectangle's closed-form limit surface (eq. 4.6)
 struct RandomCase {
