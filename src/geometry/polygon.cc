@@ -122,6 +122,7 @@ Polygon::Polygon(std::vector<Eigen::Vector2d> vertices) : vertices_(std::move(ve
     normals_[i] = OutwardNormal(vertices_[i], vertices_[(i + 1) % n]);
   }
   tolerance_ = 1e-12 * scale;
+  convex_ = IsConvex();
 }
 
 Polygon Polygon::Rectangle(double lx, double ly, const Eigen::Vector2d& center) {
@@ -233,9 +234,12 @@ BoundaryPoint Polygon::NearestBoundaryPoint(const Eigen::Vector2d& p) const {
   BoundaryPoint best;
   double best_sq = std::numeric_limits<double>::infinity();
   const int n = size();
+  bool behind_all_edges = true;  // decides inside for a convex polygon, saving the crossing-number pass
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d& a = vertices_[i];
-    const double s = std::clamp((p - a).dot(edges_[i]) * inv_edge_sq_[i], 0.0, 1.0);
+    const Eigen::Vector2d ap = p - a;
+    behind_all_edges = behind_all_edges && ap.dot(normals_[i]) <= 0.0;
+    const double s = std::clamp(ap.dot(edges_[i]) * inv_edge_sq_[i], 0.0, 1.0);
     const Eigen::Vector2d q = a + s * edges_[i];
     const double d_sq = (p - q).squaredNorm();
     if (d_sq < best_sq) {
@@ -246,7 +250,7 @@ BoundaryPoint Polygon::NearestBoundaryPoint(const Eigen::Vector2d& p) const {
     }
   }
   best.distance = std::sqrt(best_sq);
-  best.inside = best.distance <= tolerance_ || CrossingInside(p);
+  best.inside = best.distance <= tolerance_ || (convex_ ? behind_all_edges : CrossingInside(p));
 
   // outward normal: the edge's inside an edge; at a vertex the direction to (or from) the query
   const int i = best.edge;

@@ -45,18 +45,20 @@ Twist2 Pose2::TwistToParent(const Twist2& V_AB_B) const { return {RotateToParent
 
 Pose2 Pose2::Integrate(const Twist2& V_AB_B, double dt) const {
   // exp of the se(2) element (v dt, ω dt): the displacement in B is V(φ) v dt with φ = ω dt,
-  // V(φ) = [sinφ/φ, −(1−cosφ)/φ; (1−cosφ)/φ, sinφ/φ]; series near φ = 0 keeps it accurate, and
-  // 1 − cosφ = 2 sin²(φ/2) avoids the cancellation that costs ~1e-4 relative accuracy just above the switch
+  // V(φ) = [sinφ/φ, −(1−cosφ)/φ; (1−cosφ)/φ, sinφ/φ]. Below |φ| = 1e-3 (every simulator step: ω dt ~ 1e-4) the
+  // series to φ⁵ is exact to double precision (next terms φ⁶/5040 < 2e-22) and costs no sin/cos; above, one
+  // sincos of φ/2 gives sinφ = 2 sin(φ/2) cos(φ/2) and 1 − cosφ = 2 sin²(φ/2) without cancellation
   const double phi = V_AB_B.w * dt;
   double a, b, sin_phi, one_minus_cos;  // sinφ/φ, (1−cosφ)/φ, sinφ, 1−cosφ
-  if (std::abs(phi) < 1e-6) {
-    a = 1.0 - phi * phi / 6.0;
-    b = phi / 2.0 - phi * phi * phi / 24.0;
+  if (std::abs(phi) < 1e-3) {
+    const double phi2 = phi * phi;
+    a = 1.0 - phi2 / 6.0 * (1.0 - phi2 / 20.0);
+    b = phi / 2.0 * (1.0 - phi2 / 12.0 * (1.0 - phi2 / 30.0));
     sin_phi = a * phi;
     one_minus_cos = b * phi;
   } else {
-    const double s = std::sin(0.5 * phi);
-    sin_phi = std::sin(phi);
+    const double s = std::sin(0.5 * phi), c = std::cos(0.5 * phi);
+    sin_phi = 2.0 * s * c;
     one_minus_cos = 2.0 * s * s;
     a = sin_phi / phi;
     b = one_minus_cos / phi;

@@ -1,5 +1,6 @@
 #include "oms/mechanics/motion_cone.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -22,27 +23,34 @@ const char* ToString(ContactMode mode) {
   return "unknown";
 }
 
-MotionCone::MotionCone(const Eigen::Matrix2d& B_O, const Eigen::Vector2d& n_C_O, double mu_finger) {
-  // validate the inputs, naming the offending values
-  const double n_norm = n_C_O.norm();
+namespace {
+
+// the constructor's input errors, named; out of line (cold) so the checks cost a few compares per cone
+[[gnu::cold, gnu::noinline]] void ThrowBadCone(const Eigen::Matrix2d& B_O, const Eigen::Vector2d& n_C_O, double n_norm,
+                                               double mu_finger) {
+  std::ostringstream msg;
   if (!std::isfinite(n_norm) || n_norm == 0.0) {
-    std::ostringstream msg;
     msg << "MotionCone: n_C_O must be finite and nonzero, got (" << n_C_O.x() << ", " << n_C_O.y() << ")";
-    throw std::invalid_argument(msg.str());
-  }
-  if (!(mu_finger >= 0.0)) {
-    std::ostringstream msg;
+  } else if (!(mu_finger >= 0.0)) {
     msg << "MotionCone: mu_finger must be >= 0, got " << mu_finger;
-    throw std::invalid_argument(msg.str());
-  }
-  const double det = B_O(0, 0) * B_O(1, 1) - B_O(0, 1) * B_O(1, 0);
-  const double scale = B_O.cwiseAbs().maxCoeff();
-  if (!B_O.allFinite() || !(B_O(0, 0) > 0.0) || !(det > 0.0) ||
-      std::abs(B_O(0, 1) - B_O(1, 0)) > 1e-12 * scale) {
-    std::ostringstream msg;
+  } else {
     msg << "MotionCone: B_O must be finite, symmetric and positive definite, got [" << B_O(0, 0) << ", "
         << B_O(0, 1) << "; " << B_O(1, 0) << ", " << B_O(1, 1) << "]";
-    throw std::invalid_argument(msg.str());
+  }
+  throw std::invalid_argument(msg.str());
+}
+
+}  // namespace
+
+MotionCone::MotionCone(const Eigen::Matrix2d& B_O, const Eigen::Vector2d& n_C_O, double mu_finger) {
+  // validate the inputs (finite nonzero normal, μ ≥ 0, B symmetric positive definite)
+  const double n_norm = n_C_O.norm();
+  const double det = B_O(0, 0) * B_O(1, 1) - B_O(0, 1) * B_O(1, 0);
+  const double scale = std::max(std::max(std::abs(B_O(0, 0)), std::abs(B_O(1, 1))),
+                                std::max(std::abs(B_O(0, 1)), std::abs(B_O(1, 0))));
+  if (!std::isfinite(n_norm) || n_norm == 0.0 || !(mu_finger >= 0.0) || !B_O.allFinite() || !(B_O(0, 0) > 0.0) ||
+      !(det > 0.0) || std::abs(B_O(0, 1) - B_O(1, 0)) > 1e-12 * scale) {
+    ThrowBadCone(B_O, n_C_O, n_norm, mu_finger);
   }
 
   // contact frame: inward normal n and tangent t = ẑ × n

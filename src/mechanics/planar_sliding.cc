@@ -12,12 +12,14 @@ namespace {
 // r⊥ = ẑ × r = (−ry, rx)
 Eigen::Vector2d Perp(const Eigen::Vector2d& r) { return {-r.y(), r.x()}; }
 
-void CheckFinite(const Eigen::Vector2d& v, const char* what) {
-  if (!v.allFinite()) {
-    std::ostringstream msg;
-    msg << "PlanarSlidingModel: " << what << " must be finite, got (" << v.x() << ", " << v.y() << ")";
-    throw std::invalid_argument(msg.str());
-  }
+[[gnu::cold, gnu::noinline]] void ThrowNotFinite(const Eigen::Vector2d& v, const char* what) {
+  std::ostringstream msg;
+  msg << "PlanarSlidingModel: " << what << " must be finite, got (" << v.x() << ", " << v.y() << ")";
+  throw std::invalid_argument(msg.str());
+}
+
+inline void CheckFinite(const Eigen::Vector2d& v, const char* what) {
+  if (!v.allFinite()) ThrowNotFinite(v, what);
 }
 
 Eigen::Vector2d UnitNormal(const Eigen::Vector2d& n_C_O) {

@@ -35,21 +35,26 @@ void RequireProbability(const char* field, double v) {
   if (!(v >= 0.0 && v <= 1.0)) Fail(field, "must be in [0, 1]", v);
 }
 
-// the boundary check every Sample makes: a finite clock that never runs backwards
-void CheckTime(const char* sensor, double t_s, double last_t_s) {
+// the boundary check every Sample makes: a finite clock that never runs backwards. The message is built out of
+// line (cold) so that the check inlined into every Sample costs two compares
+[[gnu::cold, gnu::noinline]] void ThrowBadTime(const char* sensor, double t_s, double last_t_s) {
   if (!std::isfinite(t_s)) throw std::invalid_argument(std::string(sensor) + ": t_s must be finite, got " + Str(t_s));
-  if (t_s < last_t_s) {
-    throw std::invalid_argument(std::string(sensor) + ": t_s must not decrease, got " + Str(t_s) + " after " +
-                                Str(last_t_s));
-  }
+  throw std::invalid_argument(std::string(sensor) + ": t_s must not decrease, got " + Str(t_s) + " after " +
+                              Str(last_t_s));
 }
 
-void CheckVector(const char* sensor, const char* name, const Eigen::Vector3d& v) {
-  if (!v.allFinite()) {
-    std::ostringstream s;
-    s << sensor << ": " << name << " must be finite, got (" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-    throw std::invalid_argument(s.str());
-  }
+inline void CheckTime(const char* sensor, double t_s, double last_t_s) {
+  if (!std::isfinite(t_s) || t_s < last_t_s) ThrowBadTime(sensor, t_s, last_t_s);
+}
+
+[[gnu::cold, gnu::noinline]] void ThrowNotFinite(const char* sensor, const char* name, const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << sensor << ": " << name << " must be finite, got (" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  throw std::invalid_argument(s.str());
+}
+
+inline void CheckVector(const char* sensor, const char* name, const Eigen::Vector3d& v) {
+  if (!v.allFinite()) ThrowNotFinite(sensor, name, v);
 }
 
 // the grid index to sample at world time t, if one is due: the latest k with k / rate ≤ t (advancing next_k past

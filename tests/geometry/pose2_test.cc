@@ -97,14 +97,25 @@ TEST(Pose2, IntegrateMatchesNumericalIntegration) {
   ExpectPoseNear(Pose2().Integrate(Twist2(1.0, 0.0, 1.0), kPi), Pose2(0.0, 2.0, kPi), 1e-12);
 }
 
+// the SE(2) exponential in long double by its closed form: a reference for the double series and closed form
+Pose2 ReferenceIntegrate(const Pose2& X0, const Twist2& V, double dt) {
+  const long double phi = static_cast<long double>(V.w) * dt;
+  const long double a = phi == 0 ? 1.0L : std::sin(phi) / phi;
+  const long double b = phi == 0 ? 0.0L : 2.0L * std::sin(phi / 2) * std::sin(phi / 2) / phi;  // no cancellation
+  const long double dx = static_cast<long double>(V.v.x()) * dt, dy = static_cast<long double>(V.v.y()) * dt;
+  const long double c0 = std::cos(static_cast<long double>(X0.theta())), s0 = std::sin(static_cast<long double>(X0.theta()));
+  const long double px = a * dx - b * dy, py = b * dx + a * dy;
+  return Pose2(static_cast<double>(X0.x() + c0 * px - s0 * py), static_cast<double>(X0.y() + s0 * px + c0 * py),
+               static_cast<double>(X0.theta() + phi));
+}
+
 TEST(Pose2, IntegrateSmallAngleSeriesIsContinuous) {
-  // either side of the |φ| < 1e-6 switch the series and the closed form agree
+  // either side of the |φ| < 1e-3 switch, and deep inside the series, both branches match the long-double
+  // closed form to rounding
   const Pose2 X0(0.3, -0.2, 0.4);
-  for (double w : {0.99e-6, 1.01e-6, -0.99e-6, -1.01e-6, 1e-9, 0.0}) {
+  for (double w : {0.999e-3, 1.001e-3, -0.999e-3, -1.001e-3, 3e-5, 1e-9, 0.0, 0.2}) {
     const Twist2 V(0.5, -0.25, w);
-    const Pose2 a = X0.Integrate(V, 1.0);
-    const Pose2 b = EulerIntegrate(X0, V, 1.0, 100);
-    ExpectPoseNear(a, b, 1e-13);
+    ExpectPoseNear(X0.Integrate(V, 1.0), ReferenceIntegrate(X0, V, 1.0), 1e-15);
   }
 }
 

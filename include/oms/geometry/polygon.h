@@ -73,6 +73,7 @@ class Polygon {
   std::vector<Eigen::Vector2d> edges_;
   std::vector<double> inv_edge_sq_;
   std::vector<Eigen::Vector2d> normals_;
+  bool convex_ = false;     // every turn is to the left: inside = behind every edge line
   double tolerance_ = 0.0;  // boundary tolerance: 1e-12 × the bounding-box diagonal [m]
 };
 
