@@ -9,7 +9,9 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
+#include <algorithm>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -21,7 +23,9 @@
 #include "oms/models/box_model.h"
 #include "oms/models/object_catalog.h"
 #include "oms/models/quasi_static_push.h"
+#include "oms/sim/controlled_push.h"
 #include "oms/sim/jsonl_log.h"
+#include "oms/sim/random.h"
 #include "oms/sim/truth_comparison.h"
 #include "oms/sim/world.h"
 
@@ -226,32 +230,39 @@ void PrintDemoText(const json& demo) {
 }
 
 // runs a scripted scenario; the log goes to a temporary file renamed into place only when the run completes
+// runs `run` with a JSON Lines log on `log_path` (none if empty). The log is written to FILE.partial and renamed when
+// complete, so a failed run never leaves a truncated file under the asked name
+template <typename Run>
+void WithLog(const std::string& log_path, Run&& run) {
+  if (log_path.empty()) {
+    run(nullptr);
+    return;
+  }
+  const std::string tmp = log_path + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::invalid_argument("--log: cannot write " + tmp);
+    oms::sim::JsonlLog log(out);
+    try {
+      run(&log);
+    } catch (...) {
+      out.close();
+      std::filesystem::remove(tmp);
+      throw;
+    }
+    out.flush();
+    if (!out) throw std::runtime_error("--log: write failed on " + tmp);
+  }
+  std::filesystem::rename(tmp, log_path);
+}
+
 json Simulate(const std::string& path, const std::string& world, long long seed, const std::string& log_path) {
   oms::sim::Scenario s = oms::sim::LoadScenario(path);
   if (!world.empty()) s.truth = oms::sim::ParseTruthKind(world);
   if (seed >= 0) s.seed = static_cast<std::uint64_t>(seed);
   s.Validate();
   oms::sim::RunSummary r;
-  if (log_path.empty()) {
-    r = oms::sim::RunScripted(s);
-  } else {
-    const std::string tmp = log_path + ".partial";
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::invalid_argument("--log: cannot write " + tmp);
-      oms::sim::JsonlLog log(out);
-      try {
-        r = oms::sim::RunScripted(s, &log);
-      } catch (...) {
-        out.close();
-        std::filesystem::remove(tmp);
-        throw;
-      }
-      out.flush();
-      if (!out) throw std::runtime_error("--log: write failed on " + tmp);
-    }
-    std::filesystem::rename(tmp, log_path);
-  }
+  WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunScripted(s, log); });
   const double deg = 180.0 / std::numbers::pi;
   return {{"scenario", path},
           {"object", s.object.name},
@@ -297,6 +308,174 @@ json BenchTruths() {
   return {{"bench", "truths"}, {"cases", cases}};
 }
 
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+// "X,Y,YAW" with X, Y in metres and YAW in degrees
+oms::geometry::Pose2 ParsePose(const std::string& text, const char* flag) {
+  double v[3];
+  std::size_t pos = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t end = text.find(',', pos);
+    const std::string part = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    std::size_t used = 0;
+    try {
+      v[i] = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size() || !std::isfinite(v[i]) || (i < 2) != (end != std::string::npos) ||
+        (i == 2 && end != std::string::npos)) {
+      throw std::invalid_argument(std::string(flag) + ": expected X,Y,YAW (metres, metres, degrees), got '" + text +
+                                  "'");
+    }
+    pos = end + 1;
+  }
+  return {v[0], v[1], v[2] / kDeg};
+}
+
+json PoseJson(const oms::geometry::Pose2& X) {
+  return {{"x_m", X.x()}, {"y_m", X.y()}, {"yaw_deg", X.theta() * kDeg}};
+}
+
+json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim::ControlledPushResult& r) {
+  json j = {{"object", q.truth.name},
+            {"world", std::string(oms::sim::TruthKindName(q.world))},
+            {"seed", q.seed},
+            {"from", PoseJson(q.start)},
+            {"to", PoseJson(q.goal)},
+            {"reached", r.reached},
+            {"declined", r.declined},
+            {"end_reason", r.end_reason},
+            {"final_pose", PoseJson(r.final_pose)},
+            {"final_error_mm", 1e3 * r.final_error_m},
+            {"final_error_deg", r.final_error_rad * kDeg},
+            {"duration_s", r.duration_s},
+            {"push_time_s", r.push_time_s},
+            {"faces_touched", r.faces_touched},
+            {"finger_slip_fraction", r.finger_slip_fraction},
+            {"camera_outliers_rejected", r.camera_outliers_rejected},
+            {"predicted_error_mm", 1e3 * r.feasibility.predicted_error_m},
+            {"predicted_error_deg", r.feasibility.predicted_error_rad * kDeg}};
+  j["reason"] = r.declined ? json(r.feasibility.reason) : json(nullptr);
+  j["extra_distance_m"] = r.declined && r.feasibility.extra_distance_m > 0 ? json(r.feasibility.extra_distance_m)
+                                                                           : json(nullptr);
+  return j;
+}
+
+json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
+                    const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path) {
+  oms::sim::ControlledPushRequest q;
+  q.truth = oms::models::ResolveObject(object);
+  q.start = ParsePose(from, "--from");
+  q.goal = ParsePose(to, "--to");
+  q.world = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
+  q.seed = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
+  q.believed = oms::sim::PerturbParams(q.truth, mismatch, q.seed);
+  q.run_declined = force;
+  oms::sim::ControlledPushResult r;
+  WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunControlledPush(q, log); });
+  json j = ControlledPushJson(q, r);
+  j["mismatch"] = mismatch;
+  j["log"] = log_path.empty() ? json(nullptr) : json(log_path);
+  return j;
+}
+
+// a random trial of the control benchmark: start pose, and a goal 0.2–0.4 m away with a yaw within ±45° of the start
+oms::sim::ControlledPushRequest BenchTrial(const BoxParams& object, oms::sim::TruthKind world, std::uint64_t seed,
+                                           int trial, double mismatch) {
+  oms::sim::Rng rng(seed, 0x62656e6368000000ULL + static_cast<std::uint64_t>(trial));  // "bench" stream per trial
+  oms::sim::ControlledPushRequest q;
+  q.truth = object;
+  q.world = world;
+  q.seed = seed * 1000003ULL + static_cast<std::uint64_t>(trial);
+  q.start = oms::geometry::Pose2(0.6 + 0.3 * rng.Uniform01(), -0.4 + 0.3 * rng.Uniform01(),
+                                 std::numbers::pi * (2.0 * rng.Uniform01() - 1.0));
+  const double distance = 0.2 + 0.2 * rng.Uniform01();
+  const double direction = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
+  const double dyaw = (45.0 / kDeg) * (2.0 * rng.Uniform01() - 1.0);
+  q.goal = oms::geometry::Pose2(q.start.x() + distance * std::cos(direction),
+                                q.start.y() + distance * std::sin(direction), q.start.theta() + dyaw);
+  q.believed = oms::sim::PerturbParams(object, mismatch, q.seed);
+  return q;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double idx = p * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(idx)), hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
+}
+
+json BenchControl(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
+                  int threads, bool list_trials) {
+  if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
+  const BoxParams p = oms::models::ResolveObject(object);
+  const auto kind = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
+  const std::uint64_t s = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
+  std::vector<oms::sim::ControlledPushRequest> reqs;
+  for (int i = 0; i < trials; ++i) reqs.push_back(BenchTrial(p, kind, s, i, mismatch));
+  std::vector<oms::sim::ControlledPushResult> res(reqs.size());
+  std::vector<std::string> errors(reqs.size());
+  const int n_threads = std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < n_threads; ++t) {
+    pool.emplace_back([&, t] {
+      for (std::size_t i = static_cast<std::size_t>(t); i < reqs.size(); i += static_cast<std::size_t>(n_threads)) {
+        try {
+          res[i] = oms::sim::RunControlledPush(reqs[i]);
+        } catch (const std::exception& e) {
+          errors[i] = e.what();
+        }
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  int success = 0, declined = 0, failed_run = 0, attempted = 0;
+  std::vector<double> err_mm, err_deg, dur;
+  json list = json::array();
+  for (std::size_t i = 0; i < reqs.size(); ++i) {
+    if (!errors[i].empty()) {
+      ++failed_run;
+      if (list_trials) list.push_back({{"trial", i}, {"error", errors[i]}});
+      continue;
+    }
+    const auto& r = res[i];
+    if (r.declined) {
+      ++declined;
+    } else {
+      ++attempted;
+      err_mm.push_back(1e3 * r.final_error_m);
+      err_deg.push_back(r.final_error_rad * kDeg);
+      dur.push_back(r.duration_s);
+    }
+    if (r.reached && !r.declined) ++success;
+    if (list_trials) {
+      json j = ControlledPushJson(reqs[i], r);
+      j["trial"] = i;
+      list.push_back(j);
+    }
+  }
+  const double n = static_cast<double>(trials);
+  json j = {{"bench", "control"},
+            {"object", p.name},
+            {"world", std::string(oms::sim::TruthKindName(kind))},
+            {"seed", s},
+            {"trials", trials},
+            {"mismatch", mismatch},
+            {"success_rate", success / n},
+            {"success_rate_attempted", attempted > 0 ? success / static_cast<double>(attempted) : 0.0},
+            {"declined_rate", declined / n},
+            {"errors", failed_run},
+            {"final_error_mm", {{"median", Percentile(err_mm, 0.5)}, {"p95", Percentile(err_mm, 0.95)}}},
+            {"final_error_deg", {{"median", Percentile(err_deg, 0.5)}, {"p95", Percentile(err_deg, 0.95)}}},
+            {"duration_s", {{"median", Percentile(dur, 0.5)}}},
+            {"threads", n_threads}};
+  if (list_trials) j["trial_results"] = list;
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -336,12 +515,25 @@ int main(int argc, char** argv) {
   ls->add_option("--samples", samples, "twist directions sampled (default 2000)");
   ls->add_flag("--json", as_json, "print one JSON object");
 
-  auto* push = app.add_subcommand("push", "quasi-static push on face -x predicted by the planar sliding model");
+  auto* push = app.add_subcommand("push", "with --from/--to: push the object to a goal pose in the simulator (the main job); without: a quasi-static push on face -x predicted by the planar sliding model");
   push->add_option("OBJECT", object, "catalog name or YAML file")->required();
   push->add_option("--offset", offset, "contact offset along the face from its centre [m]");
   push->add_option("--speed", speed, "finger speed along +x [m/s] (default 0.05)");
   push->add_option("--duration", duration, "push duration [s] (default 2)");
   push->add_flag("--json", as_json, "print one JSON object");
+  std::string push_from, push_to, push_world, push_log;
+  long long push_seed = -1;
+  double push_mismatch = 0.0;
+  bool push_force = false;
+  push->add_option("--from", push_from, "controlled push: start pose X,Y,YAW in W [m, m, deg]");
+  push->add_option("--to", push_to, "controlled push: goal pose X,Y,YAW in W [m, m, deg]");
+  push->add_option("--world", push_world, "truth backend for the controlled push (default exact)")
+      ->check(CLI::IsMember({"ellipsoid", "exact", "mujoco"}));
+  push->add_option("--seed", push_seed, "random seed (default 1)")->check(CLI::NonNegativeNumber);
+  push->add_option("--mismatch", push_mismatch, "perturb each believed parameter by up to ±F, relative (default 0)")
+      ->check(CLI::Range(0.0, 0.99));
+  push->add_option("--log", push_log, "write the run as JSON Lines to this file");
+  push->add_flag("--force", push_force, "push even if the feasibility check declines the goal");
 
   std::string scenario_path, world, log_path;
   long long seed = -1;
@@ -355,7 +547,23 @@ int main(int argc, char** argv) {
 
   auto* bench = app.add_subcommand("bench", "figures: compare the simulator's truths on standard pushes");
   std::string bench_what;
-  bench->add_option("WHAT", bench_what, "what to measure: truths")->required()->check(CLI::IsMember({"truths"}));
+  bench->add_option("WHAT", bench_what, "what to measure: truths or control")
+      ->required()
+      ->check(CLI::IsMember({"truths", "control"}));
+  std::string bench_object = "ice-tea", bench_world;
+  int bench_trials = 100, bench_threads = 0;
+  long long bench_seed = -1;
+  double bench_mismatch = 0.2;
+  bool bench_list = false;
+  bench->add_option("--object", bench_object, "control: catalog name or YAML file (default ice-tea)");
+  bench->add_option("--trials", bench_trials, "control: number of random trials (default 100)");
+  bench->add_option("--world", bench_world, "control: truth backend (default exact)")
+      ->check(CLI::IsMember({"ellipsoid", "exact", "mujoco"}));
+  bench->add_option("--seed", bench_seed, "control: random seed (default 1)")->check(CLI::NonNegativeNumber);
+  bench->add_option("--mismatch", bench_mismatch, "control: believed-parameter mismatch ±F (default 0.2)")
+      ->check(CLI::Range(0.0, 0.99));
+  bench->add_option("--threads", bench_threads, "control: worker threads (default: all cores)");
+  bench->add_flag("--list", bench_list, "control: include every trial's result");
   bench->add_flag("--json", as_json, "print one JSON object");
 
   auto* demo = app.add_subcommand("demo", "the main job: the box model on the built-in catalog");
@@ -381,7 +589,9 @@ int main(int argc, char** argv) {
     } else if (*demo) {
       out = Demo();
     } else if (*bench) {
-      out = BenchTruths();
+      out = bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
+                                                   bench_threads, bench_list)
+                                    : BenchTruths();
     } else if (*simulate) {
       out = Simulate(scenario_path, world, seed, log_path);
     } else {
@@ -395,6 +605,9 @@ int main(int argc, char** argv) {
         out = PlanHeight(model, mode, Finite(finger_diameter, "--finger-diameter"), oms::models::ParseFace(face));
       } else if (*ls) {
         out = LimitSurfaceReport(model, grid, samples);
+      } else if (*push && (!push_from.empty() || !push_to.empty())) {
+        if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
+        out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

@@ -1,0 +1,143 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "oms/control/push_controller.h"
+#include "oms/geometry/pose2.h"
+#include "oms/models/box_model.h"
+#include "oms/sim/sensors.h"
+
+namespace oms::control {
+
+/// The object's pose between camera frames: the planar sliding model driven by the measured finger motion, corrected
+/// by each camera frame at the time the frame describes (its stamp; the frame arrives `latency` later). A fixed-gain
+/// complementary filter with an outlier gate; the Kalman filter of the prediction issue can replace it.
+///
+/// The camera's constant calibration offset is estimated by touch: while the force sensor says the finger touches,
+/// the finger centre (proprioception, in W) lies one radius off the face, so the estimate's gap g measures the
+/// camera's position bias b along the face normal n (g = −(b − b̂)·n). A 2-D Kalman filter on b takes these as the
+/// object turns (n sweeps) and subtracts b̂ from every frame (docs/control.md).
+class PoseTracker {
+ public:
+  struct Params {
+    double position_gain = 0.35;        ///< share of a camera innovation applied (0…1]
+    double yaw_gain = 0.35;
+    double gate_position_m = 0.012;     ///< innovations beyond these are outliers …
+    double gate_yaw_rad = 0.12;
+    int outliers_to_reset = 3;          ///< … unless this many come in a row (the object really moved: re-seed)
+    double bias_prior_std_m = 0.005;    ///< prior std of the camera's position bias per axis [m]
+    double bias_touch_std_m = 0.001;    ///< std of one touch measurement of it [m]
+    double bias_walk_std_m = 2e-5;      ///< random walk of the bias per touch update [m]
+  };
+  PoseTracker(const models::BoxModel& model, const Params& params);
+  PoseTracker(const models::BoxModel& model) : PoseTracker(model, Params{}) {}
+
+  bool initialized() const { return initialized_; }
+  const geometry::Pose2& estimate() const { return X_; }
+  double time() const { return t_; }
+  int outliers_rejected() const { return rejected_; }
+  /// Estimated camera position bias b̂ (camera minus truth) [m, W].
+  const Eigen::Vector2d& camera_bias() const { return bias_; }
+  int resets() const { return resets_; }
+
+  /// Moves the estimate to time t_s with the finger (centre p_WF, velocity v_WF, radius) pushing if `touching`.
+  void Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen::Vector2d& v_WF, double radius_m, bool touching);
+  /// Corrects with a camera frame (its stamp is in the past).
+  void OnCamera(const sim::CameraReading& frame);
+
+ private:
+  struct Entry {
+    double t = 0.0;
+    geometry::Pose2 X;
+  };
+  static constexpr int kHistory = 256;  // 2.56 s at 100 Hz, more than any latency
+  models::BoxModel model_;
+  Params params_;
+  bool initialized_ = false;
+  double t_ = 0.0;
+  geometry::Pose2 X_;
+  std::array<Entry, kHistory> history_{};
+  int head_ = 0, size_ = 0;
+  int consecutive_outliers_ = 0, rejected_ = 0, resets_ = 0;
+  Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d bias_cov_ = Eigen::Matrix2d::Zero();
+};
+
+/// Phases of one push, in order.
+enum class TaskPhase { kWaitForCamera, kToPreContact, kApproach, kPush, kRetreat, kDone };
+const char* ToString(TaskPhase phase);
+
+struct PushTaskParams {
+  PushControllerParams controller;
+  PoseTracker::Params tracker;
+  double finger_radius_m = 0.01;      ///< the robot's fingertip radius [m]
+  double standoff_m = 0.02;           ///< pre-contact point: this far from the face along its normal [m]
+  double travel_speed_mps = 0.08;     ///< to the pre-contact point [m/s]
+  double approach_speed_mps = 0.015;  ///< straight approach until touch [m/s]
+  double touch_force_N = 0.2;         ///< |f − tare| above this is touch [N]
+  double lost_contact_s = 0.3;        ///< no touch this long while pushing: approach again
+  double retreat_m = 0.02;            ///< back off this far after stopping [m]
+  double time_limit_s = 60.0;
+  int max_reapproaches = 3;
+  /// Where to push: −1 takes the seed's line from the goal through O (CalcInitialPushingPoint); an outline edge
+  /// index takes that face with the push line at `push_angle_rad` from its normal (CalcPushingPointOnFace) — what
+  /// the planner that tries candidates on the controller's own model chooses.
+  int face_edge = -1;
+  double push_angle_rad = 0.0;
+};
+
+/// The whole push as a robot runs it — wait for the camera, go to the pre-contact point, approach until the force
+/// sensor says touch, push with the law, stop, retreat — from sensor readings only. Call Update at every robot
+/// step with the readings that arrived; it returns the fingertip velocity command (W).
+class PushTask {
+ public:
+  PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG, const PushTaskParams& params = {});
+
+  Eigen::Vector3d Update(double t_s, const std::optional<sim::ForceReading>& force,
+                         const std::optional<sim::FingerReading>& finger,
+                         const std::optional<sim::CameraReading>& camera);
+
+  TaskPhase phase() const { return phase_; }
+  bool done() const { return phase_ == TaskPhase::kDone; }
+  /// Why the push ended: "reached", "passed" (the goal line was crossed outside tolerance), "time_limit",
+  /// "lost_contact"; empty while running.
+  const std::string& end_reason() const { return end_reason_; }
+  const PoseTracker& tracker() const { return tracker_; }
+  const PushCommand& last_command() const { return last_; }
+  const std::optional<PushingPoint>& pushing_point() const { return point_; }
+  /// Distinct faces (outline edges) the finger pushed on.
+  int faces_touched() const;
+  double push_time_s() const { return push_time_s_; }
+
+ private:
+  void Finish(const std::string& reason, double t_s);
+
+  models::BoxModel model_;
+  geometry::Pose2 X_WG_;
+  PushTaskParams params_;
+  PushController controller_;
+  PoseTracker tracker_;
+  TaskPhase phase_ = TaskPhase::kWaitForCamera;
+  std::string end_reason_;
+  std::optional<PushingPoint> point_;
+  Eigen::Vector3d p_WF_ = Eigen::Vector3d::Zero(), v_WF_ = Eigen::Vector3d::Zero();
+  bool have_finger_ = false;
+  Eigen::Vector3d tare_N_ = Eigen::Vector3d::Zero();
+  int tare_samples_ = 0;
+  bool touching_ = false;
+  double last_touch_s_ = 0.0;
+  double phase_start_s_ = 0.0;
+  double push_time_s_ = 0.0, last_t_ = 0.0;
+  Eigen::Vector2d retreat_from_W_ = Eigen::Vector2d::Zero(), retreat_dir_W_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d command_ = Eigen::Vector3d::Zero();
+  PushCommand last_;
+  unsigned faces_mask_ = 0;
+  int reapproaches_ = 0;
+};
+
+}  // namespace oms::control

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "oms/control/push_task.h"
+#include "oms/geometry/pose2.h"
+#include "oms/models/box_params.h"
+#include "oms/sim/jsonl_log.h"
+#include "oms/sim/scenario.h"
+
+namespace oms::sim {
+
+/// What the controller believes: every parameter of `truth` (dimensions, mass, the four friction coefficients)
+/// scaled by an independent factor drawn uniformly from [1 − F, 1 + F] (seeded), kept valid (μ_k ≤ μ_s).
+/// @throws std::invalid_argument unless 0 ≤ F < 1.
+models::BoxParams PerturbParams(const models::BoxParams& truth, double mismatch, std::uint64_t seed);
+
+/// One push of the main job: the object `truth` starts at `start` (W) and is to be brought to `goal` (the pose of
+/// O in W) in the world `world`, by a controller that believes `believed`.
+struct ControlledPushRequest {
+  models::BoxParams truth;
+  models::BoxParams believed;
+  geometry::Pose2 start, goal;
+  TruthKind world = TruthKind::kExact;
+  std::uint64_t seed = 1;
+  control::PushTaskParams task;
+  bool check_feasibility = true;  ///< simulate on the controller's own model first and decline if it fails
+  bool plan_candidates = true;    ///< … trying several pushing points and homing gains there, keeping the best
+  bool run_declined = false;      ///< push even when declined (to check that declining was honest)
+  bool sensor_noise = true;       ///< false: ideal sensors (no noise, bias, latency, drops, outliers, offset)
+  ForceSensorParams force_sensor;    ///< the sensors when sensor_noise (defaults: the simulator's)
+  FingerSensorParams finger_sensor;
+  CameraParams camera;
+  std::vector<Perturbation> perturbations;
+  double success_position_m = 0.005;  ///< success: final error within these, one face, within the time limit
+  double success_yaw_rad = 2.0 * 0.017453292519943295;
+};
+
+/// The feasibility check's verdict.
+struct Feasibility {
+  bool feasible = true;
+  std::string reason;               ///< why not, in words
+  double predicted_error_m = 0.0;   ///< the nominal run's final error
+  double predicted_error_rad = 0.0;
+  double extra_distance_m = 0.0;    ///< how much farther from the goal (along goal → start) the start would need to be
+  control::PushTaskParams task;     ///< the task parameters chosen (face, push angle, homing gain)
+  int candidates_tried = 0;
+};
+
+struct ControlledPushResult {
+  bool reached = false;    ///< the success criterion of the request held
+  bool declined = false;
+  Feasibility feasibility;
+  std::string end_reason;  ///< PushTask::end_reason, or "declined"
+  geometry::Pose2 final_pose;
+  double final_error_m = 0.0, final_error_rad = 0.0;
+  double duration_s = 0.0;
+  int faces_touched = 0;
+  double finger_slip_fraction = 0.0;  ///< share of the pushing steps in which the truth's finger slipped
+  double push_time_s = 0.0;
+  int camera_outliers_rejected = 0;
+};
+
+/// The scenario a controlled push runs in: the truth object at `start`, sensors at their defaults (or ideal), the
+/// finger 5 cm behind the controller's pre-contact point at the sliding height planned for the believed object.
+Scenario MakeControlledScenario(const ControlledPushRequest& request);
+
+/// Simulates the push on the controller's own model (the `ellipsoid` truth with the believed parameters, ideal
+/// sensors) for each candidate — the seed's pushing line, and the two faces that face the goal best with the push
+/// line at 0 and ±½ of the usable cone, each with homing gains 2, 2.5 and 3 — and keeps the one with the smallest
+/// predicted error. If even that fails, tries starts moved away from the goal to say how much farther it would
+/// need to start (up to 0.5 m).
+Feasibility CheckFeasibility(const ControlledPushRequest& request);
+
+/// The whole pipeline — feasibility, approach, push, stop, retreat — in the simulator; metrics read the truth.
+/// @throws std::invalid_argument / std::runtime_error from the scenario or the truth.
+ControlledPushResult RunControlledPush(const ControlledPushRequest& request, JsonlLog* log = nullptr);
+
+}  // namespace oms::sim

@@ -1,0 +1,259 @@
+#include "oms/control/push_task.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace oms::control {
+
+// ---- tracker ----
+
+PoseTracker::PoseTracker(const models::BoxModel& model, const Params& params) : model_(model), params_(params) {
+  bias_cov_ = Eigen::Matrix2d::Identity() * (params_.bias_prior_std_m * params_.bias_prior_std_m);
+}
+
+void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen::Vector2d& v_WF, double radius_m,
+                            bool touching) {
+  const double dt = t_s - t_;
+  if (!(dt > 0.0)) return;
+  t_ = t_s;
+  if (!initialized_) return;
+  if (touching && p_WF.allFinite() && v_WF.allFinite()) {
+    const Eigen::Vector2d p_OF = X_.TransformToChild(p_WF);
+    const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OF);
+    if (!bp.inside) {
+      const Eigen::Vector2d n_in = -bp.normal;
+      const Eigen::Vector2d v_F_O = X_.RotateToChild(v_WF);
+      if (v_F_O.dot(n_in) > 0.0) {
+        const mechanics::PushResult push =
+            model_.sliding().CalcPush(bp.point, n_in, v_F_O, model_.params().mu_finger.mu_kinetic);
+        X_ = X_.Integrate(push.V_WO_O, dt);
+      }
+      // the force sensor says the finger touches: its (proprioceptive, precise) centre is one radius from the face,
+      // so the gap measures the camera bias along the normal: z = −gap = (b − b̂)·n. Kalman update of b̂, and the
+      // estimate (and its history, predicted in the same frame) moves by the change
+      const double gap = bp.distance - radius_m;
+      const Eigen::Vector2d n_W = X_.RotateToParent(bp.normal);
+      bias_cov_ += Eigen::Matrix2d::Identity() * (params_.bias_walk_std_m * params_.bias_walk_std_m);
+      const Eigen::Vector2d Pn = bias_cov_ * n_W;
+      const double S = n_W.dot(Pn) + params_.bias_touch_std_m * params_.bias_touch_std_m;
+      const Eigen::Vector2d K = Pn / S;
+      const Eigen::Vector2d delta = K * (-gap);
+      bias_ += delta;
+      bias_cov_ -= K * Pn.transpose();
+      bias_cov_ = 0.5 * (bias_cov_ + bias_cov_.transpose());
+      X_ = X_.Translated(-delta);
+      for (int i = 0; i < size_; ++i) {
+        Entry& e = history_[(head_ - i + kHistory) % kHistory];
+        e.X = e.X.Translated(-delta);
+      }
+    }
+  }
+  head_ = (head_ + 1) % kHistory;
+  history_[head_] = Entry{t_, X_};
+  size_ = std::min(size_ + 1, kHistory);
+}
+
+void PoseTracker::OnCamera(const sim::CameraReading& raw) {
+  if (!raw.X_WO.vector().allFinite()) return;
+  sim::CameraReading frame = raw;
+  frame.X_WO = raw.X_WO.Translated(-bias_);
+  if (!initialized_) {
+    initialized_ = true;
+    X_ = frame.X_WO;
+    t_ = std::max(t_, frame.stamp_s);
+    head_ = 0;
+    size_ = 1;
+    history_[0] = Entry{t_, X_};
+    return;
+  }
+  // the estimate at the frame's stamp: the newest history entry not after it
+  int idx = head_;
+  for (int i = 0; i < size_; ++i) {
+    const int j = (head_ - i + kHistory) % kHistory;
+    idx = j;
+    if (history_[j].t <= frame.stamp_s) break;
+  }
+  const geometry::Pose2& X_then = history_[idx].X;
+  const Eigen::Vector2d e_p = frame.X_WO.translation() - X_then.translation();
+  const double e_yaw = geometry::WrapAngle(frame.X_WO.theta() - X_then.theta());
+  if (e_p.norm() > params_.gate_position_m || std::abs(e_yaw) > params_.gate_yaw_rad) {
+    if (++consecutive_outliers_ < params_.outliers_to_reset) {
+      ++rejected_;
+      return;
+    }
+    // several in a row: the object moved unexpectedly. Re-seed with the frame plus the motion predicted since it
+    consecutive_outliers_ = 0;
+    ++resets_;
+    const geometry::Pose2 since = X_then.Inverse() * X_;
+    X_ = frame.X_WO * since;
+    for (int i = 0; i < size_; ++i) history_[(head_ - i + kHistory) % kHistory].X = X_;
+    return;
+  }
+  consecutive_outliers_ = 0;
+  const Eigen::Vector2d dp = params_.position_gain * e_p;
+  const double dyaw = params_.yaw_gain * e_yaw;
+  // the same correction for the present and for every entry after the stamp (they were predicted from that past)
+  for (int i = 0; i < size_; ++i) {
+    Entry& e = history_[(head_ - i + kHistory) % kHistory];
+    if (e.t < frame.stamp_s) break;
+    e.X = geometry::Pose2(e.X.translation() + dp, e.X.theta() + dyaw);
+  }
+  X_ = geometry::Pose2(X_.translation() + dp, X_.theta() + dyaw);
+}
+
+// ---- task ----
+
+const char* ToString(TaskPhase phase) {
+  switch (phase) {
+    case TaskPhase::kWaitForCamera: return "wait_for_camera";
+    case TaskPhase::kToPreContact: return "to_pre_contact";
+    case TaskPhase::kApproach: return "approach";
+    case TaskPhase::kPush: return "push";
+    case TaskPhase::kRetreat: return "retreat";
+    case TaskPhase::kDone: return "done";
+  }
+  return "?";
+}
+
+PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG, const PushTaskParams& params)
+    : model_(believed),
+      X_WG_(X_WG),
+      params_(params),
+      controller_(believed, params.controller),
+      tracker_(believed, params.tracker) {}
+
+int PushTask::faces_touched() const { return std::popcount(faces_mask_); }
+
+void PushTask::Finish(const std::string& reason, double t_s) {
+  end_reason_ = reason;
+  phase_ = TaskPhase::kRetreat;
+  phase_start_s_ = t_s;
+  retreat_from_W_ = p_WF_.head<2>();
+  // back off against the pushing direction (the face's inward normal in W), or straight back if unknown
+  Eigen::Vector2d dir = -command_.head<2>();
+  if (point_) {
+    const Eigen::Vector2d p_OF = tracker_.estimate().TransformToChild(p_WF_.head<2>());
+    const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OF);
+    dir = tracker_.estimate().RotateToParent(bp.normal);
+  }
+  retreat_dir_W_ = dir.norm() > 0.0 ? Eigen::Vector2d(dir.normalized()) : Eigen::Vector2d::Zero();
+}
+
+Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReading>& force,
+                                 const std::optional<sim::FingerReading>& finger,
+                                 const std::optional<sim::CameraReading>& camera) {
+  const double dt = std::max(0.0, t_s - last_t_);
+  last_t_ = t_s;
+  if (finger && finger->p_WF.allFinite() && finger->v_WF.allFinite()) {
+    p_WF_ = finger->p_WF;
+    v_WF_ = finger->v_WF;
+    have_finger_ = true;
+  }
+  if (force && force->f_W.allFinite()) {
+    // tare while the finger is surely free (before the approach), then touch = a force above the threshold
+    if (phase_ == TaskPhase::kWaitForCamera || phase_ == TaskPhase::kToPreContact) {
+      ++tare_samples_;
+      tare_N_ += (force->f_W - tare_N_) / static_cast<double>(tare_samples_);
+    }
+    touching_ = (force->f_W - tare_N_).head<2>().norm() > params_.touch_force_N;
+    if (touching_) last_touch_s_ = t_s;
+  }
+  if (camera) tracker_.OnCamera(*camera);
+  if (finger) {
+    tracker_.Propagate(t_s, p_WF_.head<2>(), v_WF_.head<2>(), params_.finger_radius_m,
+                       touching_ && phase_ == TaskPhase::kPush);
+  }
+  if (phase_ == TaskPhase::kPush) push_time_s_ += dt;
+  if (phase_ != TaskPhase::kDone && phase_ != TaskPhase::kRetreat && t_s >= params_.time_limit_s) {
+    Finish("time_limit", t_s);
+  }
+  // the law runs when a finger reading arrives (the robot's state rate); the command is held in between
+  if (!finger && phase_ != TaskPhase::kDone) return command_;
+
+  const geometry::Pose2& X = tracker_.estimate();
+  const double r = params_.finger_radius_m;
+  command_.setZero();
+  switch (phase_) {
+    case TaskPhase::kWaitForCamera:
+      if (tracker_.initialized() && have_finger_) {
+        point_ = params_.face_edge >= 0
+                     ? CalcPushingPointOnFace(model_.support_O(), params_.face_edge, params_.push_angle_rad,
+                                              params_.controller.corner_margin_m)
+                     : controller_.InitialPushingPoint(X, X_WG_.translation());
+        phase_ = TaskPhase::kToPreContact;
+        phase_start_s_ = t_s;
+      }
+      break;
+    case TaskPhase::kToPreContact: {
+      const Eigen::Vector2d target = X * (point_->p_OC - point_->n_in_O * (r + params_.standoff_m));
+      const Eigen::Vector2d to_go = target - p_WF_.head<2>();
+      const double dist = to_go.norm();
+      if (dist < 1e-3) {
+        phase_ = TaskPhase::kApproach;
+        phase_start_s_ = t_s;
+        break;
+      }
+      const double speed = std::min(params_.travel_speed_mps, 4.0 * dist);
+      command_.head<2>() = to_go / dist * speed;
+      break;
+    }
+    case TaskPhase::kApproach: {
+      if (touching_) {
+        phase_ = TaskPhase::kPush;
+        phase_start_s_ = t_s;
+        last_touch_s_ = t_s;
+        break;
+      }
+      // straight along the face normal, holding the line through the contact point
+      const Eigen::Vector2d n_W = X.RotateToParent(point_->n_in_O);
+      const Eigen::Vector2d target = X * (point_->p_OC - point_->n_in_O * r);
+      const Eigen::Vector2d off = target - p_WF_.head<2>();
+      const Eigen::Vector2d lateral = off - off.dot(n_W) * n_W;
+      command_.head<2>() = n_W * params_.approach_speed_mps + 4.0 * lateral;
+      break;
+    }
+    case TaskPhase::kPush: {
+      if (!touching_ && t_s - last_touch_s_ > params_.lost_contact_s) {
+        if (++reapproaches_ > params_.max_reapproaches) {
+          Finish("lost_contact", t_s);
+          break;
+        }
+        // approach again where the finger is now on the same face
+        const Eigen::Vector2d p_OF = X.TransformToChild(p_WF_.head<2>());
+        const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OF);
+        if (bp.edge == point_->edge) point_->p_OC = bp.point;
+        phase_ = TaskPhase::kApproach;
+        phase_start_s_ = t_s;
+        break;
+      }
+      last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_);
+      if (last_.status == PushStatus::kReached || last_.status == PushStatus::kPassed) {
+        Finish(ToString(last_.status), t_s);
+        break;
+      }
+      if (last_.status == PushStatus::kNoContact) {
+        // the estimate lost the finger: press on along the face normal at the slowest speed until the touch is
+        // confirmed or lost
+        command_.head<2>() = X.RotateToParent(point_->n_in_O) * params_.controller.min_speed_mps;
+        break;
+      }
+      if (touching_ && last_.edge >= 0) faces_mask_ |= 1u << static_cast<unsigned>(last_.edge % 32);
+      command_.head<2>() = last_.v_WF;
+      break;
+    }
+    case TaskPhase::kRetreat: {
+      if ((p_WF_.head<2>() - retreat_from_W_).norm() >= params_.retreat_m || t_s - phase_start_s_ > 3.0) {
+        phase_ = TaskPhase::kDone;
+        break;
+      }
+      command_.head<2>() = retreat_dir_W_ * params_.approach_speed_mps * 2.0;
+      break;
+    }
+    case TaskPhase::kDone:
+      break;
+  }
+  return command_;
+}
+
+}  // namespace oms::control

@@ -1,0 +1,280 @@
+#include "oms/sim/controlled_push.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "internal/format.h"
+#include "oms/mechanics/push_height_planner.h"
+#include "oms/models/box_model.h"
+#include "oms/sim/random.h"
+#include "oms/sim/world.h"
+#include "oms/version.h"
+
+namespace oms::sim {
+namespace {
+
+// stream of the parameter mismatch draws (sensors use their own streams of the same seed)
+constexpr std::uint64_t kMismatchStream = 0x6d69736d61746368ULL;  // "mismatch"
+// the finger starts this far behind the pre-contact point [m]
+constexpr double kFingerStartBehind_m = 0.05;
+
+void MakeIdeal(Scenario& s) {
+  s.force_sensor.noise_std_N = 0.0;
+  s.force_sensor.bias_N.setZero();
+  s.force_sensor.scale_error = 0.0;
+  s.finger_sensor.position_std_m = 0.0;
+  s.finger_sensor.velocity_std_mps = 0.0;
+  s.camera.xy_std_m = 0.0;
+  s.camera.yaw_std_rad = 0.0;
+  s.camera.latency_s = 0.0;
+  s.camera.calibration_offset = geometry::Pose2();
+  s.camera.drop_probability = 0.0;
+  s.camera.outlier_probability = 0.0;
+}
+
+bool Success(const ControlledPushRequest& q, const ControlledPushResult& r) {
+  return r.final_error_m <= q.success_position_m && r.final_error_rad <= q.success_yaw_rad && r.faces_touched == 1 &&
+         r.end_reason != "time_limit" && r.end_reason != "lost_contact";
+}
+
+ControlledPushResult Run(const ControlledPushRequest& q, JsonlLog* log) {
+  const Scenario s = MakeControlledScenario(q);
+  const models::BoxModel believed(q.believed);
+  control::PushTask task(believed, q.goal, q.task);
+  World world(s);
+  world.SetLog(log);
+  ControlledPushResult out;
+  std::int64_t push_steps = 0, slip_steps = 0;
+  Readings readings;
+  while (!task.done() && !world.done()) {
+    const Eigen::Vector3d v_cmd = task.Update(world.time(), readings.force, readings.finger, readings.camera);
+    readings = world.Step(v_cmd);
+    if (task.phase() == control::TaskPhase::kPush && world.truth().in_contact) {
+      ++push_steps;
+      const auto mode = world.truth().mode;
+      if (mode == mechanics::ContactMode::kSlidingPositive || mode == mechanics::ContactMode::kSlidingNegative) {
+        ++slip_steps;
+      }
+    }
+  }
+  // let the truth come to rest with the finger still (MuJoCo: inertia) before reading the final pose
+  for (int i = 0; i < 200 && !world.done(); ++i) world.Step(Eigen::Vector3d::Zero());
+  out.end_reason = task.done() ? task.end_reason() : "time_limit";
+  out.final_pose = world.truth().X_WO;
+  out.final_error_m = (out.final_pose.translation() - q.goal.translation()).norm();
+  out.final_error_rad = std::abs(geometry::WrapAngle(out.final_pose.theta() - q.goal.theta()));
+  out.duration_s = world.time();
+  out.faces_touched = task.faces_touched();
+  out.finger_slip_fraction = push_steps > 0 ? static_cast<double>(slip_steps) / static_cast<double>(push_steps) : 0.0;
+  out.push_time_s = task.push_time_s();
+  out.camera_outliers_rejected = task.tracker().outliers_rejected();
+  out.reached = Success(q, out);
+  return out;
+}
+
+}  // namespace
+
+models::BoxParams PerturbParams(const models::BoxParams& truth, double mismatch, std::uint64_t seed) {
+  if (!(mismatch >= 0.0 && mismatch < 1.0)) {
+    throw std::invalid_argument("mismatch must be in [0, 1), got " + internal::Str(mismatch));
+  }
+  models::BoxParams p = truth;
+  Rng rng(seed, kMismatchStream);
+  const auto factor = [&] { return 1.0 + mismatch * (2.0 * rng.Uniform01() - 1.0); };
+  for (int i = 0; i < 3; ++i) p.dimensions_m[i] *= factor();
+  p.mass_kg *= factor();
+  p.mu_table.mu_static *= factor();
+  p.mu_table.mu_kinetic *= factor();
+  p.mu_finger.mu_static *= factor();
+  p.mu_finger.mu_kinetic *= factor();
+  p.mu_table.mu_kinetic = std::min(p.mu_table.mu_kinetic, p.mu_table.mu_static);
+  p.mu_finger.mu_kinetic = std::min(p.mu_finger.mu_kinetic, p.mu_finger.mu_static);
+  p.com_offset_m = p.com_offset_m.cwiseMin(0.49 * p.dimensions_m).cwiseMax(-0.49 * p.dimensions_m);
+  p.Validate();
+  return p;
+}
+
+Scenario MakeControlledScenario(const ControlledPushRequest& q) {
+  Scenario s;
+  s.source = "push:" + q.truth.name;
+  s.object = q.truth;
+  s.initial_pose = q.start;
+  s.truth = q.world;
+  s.seed = q.seed;
+  s.controlled = true;
+  s.finger.radius_m = q.task.finger_radius_m;
+  s.perturbations = q.perturbations;
+  s.duration_s = q.task.time_limit_s + 5.0;
+  s.force_sensor = q.force_sensor;
+  s.finger_sensor = q.finger_sensor;
+  s.camera = q.camera;
+  if (!q.sensor_noise) MakeIdeal(s);
+  // the believed object decides the height (sec. 5.1) and where the finger waits: behind the pre-contact point the
+  // controller will choose (from the true start here; the controller itself only sees the camera)
+  const models::BoxModel believed(q.believed);
+  const auto plan = mechanics::PlanPushHeight(believed.topple_slide(), q.believed.dimensions_m.z(),
+                                              Eigen::Vector2d::UnitX(), mechanics::PushMode::kSlide);
+  s.finger_height_m = plan.feasible ? plan.height_m : 0.3 * q.believed.dimensions_m.z();
+  s.finger_height_m = std::min(s.finger_height_m, 0.9 * q.truth.dimensions_m.z());
+  const control::PushController controller(believed, q.task.controller);
+  const control::PushingPoint pp =
+      q.task.face_edge >= 0 ? control::CalcPushingPointOnFace(believed.support_O(), q.task.face_edge,
+                                                              q.task.push_angle_rad, q.task.controller.corner_margin_m)
+                            : controller.InitialPushingPoint(q.start, q.goal.translation());
+  const Eigen::Vector2d behind_O =
+      pp.p_OC - pp.n_in_O * (q.task.finger_radius_m + q.task.standoff_m + kFingerStartBehind_m);
+  s.finger_start_W = q.start * behind_O;
+  s.Validate();
+  return s;
+}
+
+namespace {
+
+// the candidates the planner tries: the request's own task first, then faces × push angles × homing gains
+std::vector<control::PushTaskParams> Candidates(const ControlledPushRequest& q) {
+  std::vector<control::PushTaskParams> out{q.task};
+  if (!q.plan_candidates) return out;
+  const models::BoxModel believed(q.believed);
+  const control::PushController controller(believed, q.task.controller);
+  const geometry::Polygon& outline = believed.support_O();
+  // faces by how well their inward normal (in W at the start) points at the goal
+  Eigen::Vector2d to_goal = q.goal.translation() - q.start.translation();
+  if (!(to_goal.norm() > 1e-9)) to_goal = q.start.RotateToParent(Eigen::Vector2d(1.0, 0.0));
+  to_goal.normalize();
+  std::vector<std::pair<double, int>> faces;
+  for (int e = 0; e < outline.size(); ++e) {
+    const Eigen::Vector2d edge = outline.vertex(e + 1) - outline.vertex(e);
+    const Eigen::Vector2d n_in_O = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+    faces.emplace_back(-q.start.RotateToParent(n_in_O).dot(to_goal), e);
+  }
+  std::sort(faces.begin(), faces.end());
+  const double beta = 2.0 * controller.MaxPushAngle();  // the whole usable half-cone (share 0.5 of atan μ_eff ×2)
+  for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
+    if (faces[f].first > 0.75) continue;  // a face whose push leads away from the goal
+    for (double share : {0.0, -0.5, 0.5}) {
+      for (double k : {2.0, 2.5, 3.0}) {
+        control::PushTaskParams t = q.task;
+        t.face_edge = faces[f].second;
+        t.push_angle_rad = share * beta;
+        t.controller.homing_gain = k;
+        out.push_back(t);
+      }
+    }
+  }
+  return out;
+}
+
+// how far the nominal run is from success: < 1 means within half the success bounds
+double Score(const ControlledPushRequest& nominal, const ControlledPushResult& r) {
+  double s = std::max(r.final_error_m / nominal.success_position_m, r.final_error_rad / nominal.success_yaw_rad);
+  if (r.faces_touched != 1 || r.end_reason == "time_limit" || r.end_reason == "lost_contact") s += 100.0;
+  return s;
+}
+
+// the controller's own model as the world; `sensor_noise` keeps the request's (the planner then checks each
+// candidate with ideal sensors and with the request's sensors); the run it judges by is the ideal one
+ControlledPushRequest Nominal(const ControlledPushRequest& q) {
+  ControlledPushRequest nominal = q;
+  nominal.truth = q.believed;
+  nominal.world = TruthKind::kEllipsoid;
+  nominal.perturbations.clear();
+  // the own-model run must do clearly better than the success bounds to leave room for the real world
+  nominal.success_position_m = 0.6 * q.success_position_m;
+  nominal.success_yaw_rad = 0.6 * q.success_yaw_rad;
+  return nominal;
+}
+
+// the best candidate for this start; its nominal result in `best`
+control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, ControlledPushResult& best, int& tried) {
+  control::PushTaskParams chosen = nominal.task;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (const control::PushTaskParams& t : Candidates(nominal)) {
+    ControlledPushRequest c = nominal;
+    c.task = t;
+    c.sensor_noise = false;
+    const ControlledPushResult r = Run(c, nullptr);
+    ++tried;
+    double score = Score(nominal, r) + 1e-3 * r.push_time_s / 60.0;  // ties: the quicker push
+    if (score < best_score && nominal.sensor_noise) {
+      // the same push with the request's sensors (their noise, a seed of the planner's own): a candidate must also
+      // survive what the controller will really see
+      ControlledPushRequest noisy = c;
+      noisy.sensor_noise = true;
+      noisy.seed = c.seed ^ 0x706c616eULL;  // "plan"
+      score = std::max(score, Score(nominal, Run(noisy, nullptr)));
+    }
+    if (score < best_score) {
+      best_score = score;
+      best = r;
+      chosen = t;
+    }
+  }
+  return chosen;
+}
+
+}  // namespace
+
+Feasibility CheckFeasibility(const ControlledPushRequest& q) {
+  const ControlledPushRequest nominal = Nominal(q);
+  Feasibility f;
+  ControlledPushResult r;
+  f.task = BestCandidate(nominal, r, f.candidates_tried);
+  f.predicted_error_m = r.final_error_m;
+  f.predicted_error_rad = r.final_error_rad;
+  if (r.reached) return f;
+  f.feasible = false;
+  f.reason = "the best of " + std::to_string(f.candidates_tried) +
+             " pushes predicted on the controller's own model ends " + internal::Str(1e3 * r.final_error_m) +
+             " mm and " + internal::Str(r.final_error_rad * 57.29577951308232) + " deg from the goal (" +
+             r.end_reason + ")";
+  // how much farther would do: move the start away from the goal along goal → start
+  Eigen::Vector2d away = q.start.translation() - q.goal.translation();
+  if (!(away.norm() > 1e-9)) away = q.start.RotateToParent(Eigen::Vector2d(-1.0, 0.0));
+  away.normalize();
+  f.extra_distance_m = -1.0;
+  for (double extra = 0.05; extra <= 0.5 + 1e-9; extra += 0.05) {
+    ControlledPushRequest farther = nominal;
+    farther.start = q.start.Translated(away * extra);
+    ControlledPushResult rf;
+    int tried = 0;
+    BestCandidate(farther, rf, tried);
+    if (rf.reached) {
+      f.extra_distance_m = extra;
+      break;
+    }
+  }
+  f.reason += f.extra_distance_m > 0.0
+                  ? "; starting " + internal::Str(f.extra_distance_m) + " m farther from the goal would do"
+                  : "; no start up to 0.5 m farther does";
+  return f;
+}
+
+ControlledPushResult RunControlledPush(const ControlledPushRequest& q, JsonlLog* log) {
+  ControlledPushResult out;
+  if (q.check_feasibility) {
+    out.feasibility = CheckFeasibility(q);
+    if (!out.feasibility.feasible) {
+      out.declined = true;
+      if (!q.run_declined) {
+        out.end_reason = "declined";
+        out.final_pose = q.start;
+        out.final_error_m = (q.start.translation() - q.goal.translation()).norm();
+        out.final_error_rad = std::abs(geometry::WrapAngle(q.start.theta() - q.goal.theta()));
+        return out;
+      }
+    }
+  }
+  const Feasibility f = out.feasibility;
+  const bool declined = out.declined;
+  ControlledPushRequest chosen = q;
+  if (q.check_feasibility) chosen.task = f.task;
+  out = Run(chosen, log);
+  out.feasibility = f;
+  out.declined = declined;
+  return out;
+}
+
+}  // namespace oms::sim

@@ -1,0 +1,214 @@
+// The pushing law's geometry and its derivation from the planar sliding model (docs/control.md).
+#include "oms/control/push_controller.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+
+#include "oms/mechanics/motion_cone.h"
+#include "oms/models/object_catalog.h"
+#include "oms/sim/random.h"
+
+namespace oms::control {
+namespace {
+
+using geometry::Pose2;
+constexpr double kPi = std::numbers::pi;
+
+models::BoxModel Catalog(const char* name) { return models::BoxModel(*models::FindCatalogObject(name)); }
+
+models::BoxModel Elongated() {
+  models::BoxParams p = *models::FindCatalogObject("cereal");
+  p.name = "bar";
+  p.dimensions_m = {0.24, 0.06, 0.1};
+  return models::BoxModel(p);
+}
+
+Eigen::Vector2d Perp(const Eigen::Vector2d& v) { return {-v.y(), v.x()}; }
+
+// eq. 5.6b as printed (with f_max, m_max): the local model's l1 and l2 are rows of eq. 4.22's M in the frame whose
+// x axis runs from the contact through O. Checked for random contacts of every catalog object against CalcM.
+TEST(PushLawDerivation, Eq56MatchesTheSlidingModelInTheContactFrame) {
+  sim::Rng rng(7);
+  for (const char* name : {"ice-tea", "coffee", "cereal"}) {
+    const models::BoxModel model = Catalog(name);
+    const auto& sliding = model.sliding();
+    const double f = sliding.f_max(), m = sliding.m_max();
+    for (int i = 0; i < 50; ++i) {
+      const Eigen::Vector2d p(0.2 * (rng.Uniform01() - 0.5), 0.2 * (rng.Uniform01() - 0.5));
+      const double r = p.norm();
+      const Eigen::Vector2d h = -p / r;
+      const double l1 = 1.0 / (1.0 + f * f * r * r / (m * m));
+      const double l2 = r / (m * m / (f * f) + r * r);
+      const double v_f = rng.Uniform01(), v_l = rng.Uniform01() - 0.5;
+      const Eigen::Vector3d V = sliding.CalcM(p) * (v_f * h + v_l * Perp(h));
+      // v_O = v_f h + l1 v_l h⊥, ω = −l2 v_l (the sign: the contact is behind O, h points from it to O)
+      EXPECT_NEAR(V.head<2>().dot(h), v_f, 1e-12);
+      EXPECT_NEAR(V.head<2>().dot(Perp(h)), l1 * v_l, 1e-12);
+      EXPECT_NEAR(V.z(), -l2 * v_l, 1e-12);
+    }
+  }
+}
+
+// The material point P = O + (c²/r) h moves along h only (the pushed object is a unicycle at P): checked by moving
+// the object with the model's twist for a short time and differencing P's position (finite difference).
+TEST(PushLawDerivation, NonholonomicPointMovesOnlyAlongThePushLine) {
+  const models::BoxModel model = Catalog("coffee");
+  const auto& sliding = model.sliding();
+  const double c2 = sliding.c() * sliding.c();
+  const Eigen::Vector2d p(-0.031, 0.012);  // on the −x face of the coffee box
+  const double r = p.norm();
+  const Eigen::Vector2d h = -p / r;
+  const Eigen::Vector2d p_OP = (c2 / r) * h;
+  const Pose2 X0(0.5, -0.2, 0.3);
+  for (double v_l : {-0.01, 0.0, 0.004, 0.012}) {
+    const geometry::Twist2 V(Eigen::Vector3d(sliding.CalcM(p) * (0.02 * h + v_l * Perp(h))));
+    const double dt = 1e-4;
+    const Eigen::Vector2d v_P_W = ((X0.Integrate(V, dt) * p_OP) - (X0 * p_OP)) / dt;
+    const Eigen::Vector2d h_W = X0.RotateToParent(h);
+    EXPECT_NEAR(v_P_W.dot(h_W), 0.02, 1e-5);
+    EXPECT_NEAR(v_P_W.dot(Perp(h_W)), 0.0, 1e-5) << "v_l " << v_l;
+  }
+}
+
+TEST(InitialPushingPoint, TheLineFromTheGoalThroughOHitsTheFarFace) {
+  const models::BoxModel model = Catalog("ice-tea");
+  // goal straight ahead in +x: push the −x face at its centre
+  PushingPoint pp = CalcInitialPushingPoint(model.support_O(), Pose2(0.5, 0.0, 0.0), {0.8, 0.0}, 0.012);
+  EXPECT_NEAR(pp.p_OC.x(), -0.045, 1e-12);
+  EXPECT_NEAR(pp.p_OC.y(), 0.0, 1e-12);
+  EXPECT_NEAR(pp.n_in_O.x(), 1.0, 1e-12);
+  // the same with the object turned by 90°: the goal is along −y of O, so the +y face is pushed
+  pp = CalcInitialPushingPoint(model.support_O(), Pose2(0.5, 0.0, kPi / 2), {0.8, 0.0}, 0.012);
+  EXPECT_NEAR(pp.p_OC.y(), 0.045, 1e-12);
+  EXPECT_NEAR(pp.n_in_O.y(), -1.0, 1e-12);
+  // oblique goal: the exit point of the ray from O away from the goal (here along (−1, −0.5) from O: x = −0.045,
+  // y = −0.0225)
+  pp = CalcInitialPushingPoint(model.support_O(), Pose2(0.5, 0.0, 0.0), {0.7, 0.1}, 0.012);
+  EXPECT_NEAR(pp.p_OC.x(), -0.045, 1e-12);
+  EXPECT_NEAR(pp.p_OC.y(), -0.0225, 1e-12);
+  EXPECT_NEAR(pp.corner_shift_m, 0.0, 1e-12);
+}
+
+TEST(InitialPushingPoint, MovedAwayFromCornersAndIntoTheFrictionCone) {
+  const models::BoxModel model = Catalog("ice-tea");
+  // the ray leaves near the corner (−0.045, −0.044): kept 12 mm from it
+  PushingPoint pp = CalcInitialPushingPoint(model.support_O(), Pose2(), {0.2, 0.196}, 0.012);
+  EXPECT_NEAR(pp.p_OC.x(), -0.045, 1e-12);
+  EXPECT_NEAR(pp.p_OC.y(), -0.045 + 0.012, 1e-12);
+  EXPECT_GT(pp.corner_shift_m, 0.0);
+  // with a cone limit of 10°, the line through O leans at most 10° from the normal: |y| ≤ 0.045 tan 10°
+  pp = CalcInitialPushingPoint(model.support_O(), Pose2(), {0.2, 0.1}, 0.012, 10.0 * kPi / 180.0);
+  EXPECT_NEAR(pp.p_OC.y(), -0.045 * std::tan(10.0 * kPi / 180.0), 1e-12);
+}
+
+TEST(InitialPushingPoint, ElongatedFaceGeometryIsUsedNotASquare) {
+  const models::BoxModel bar = Elongated();  // 0.24 × 0.06 base
+  // goal along +y of O: the −y face (0.24 long, 0.03 from O) is pushed; a ray at 30° off the normal exits at
+  // x = −0.03 tan 30° (well inside the long face, which a square footprint would have put at a corner)
+  const double a = 30.0 * kPi / 180.0;
+  const PushingPoint pp =
+      CalcInitialPushingPoint(bar.support_O(), Pose2(), {std::sin(a), std::cos(a)}, 0.012);
+  EXPECT_NEAR(pp.p_OC.y(), -0.03, 1e-12);
+  EXPECT_NEAR(pp.p_OC.x(), -0.03 * std::tan(a), 1e-12);
+  // and on a chosen face with a chosen push angle
+  const PushingPoint on_face = CalcPushingPointOnFace(bar.support_O(), pp.edge, 0.2, 0.012);
+  const Eigen::Vector2d h = -on_face.p_OC.normalized();
+  EXPECT_NEAR(std::acos(h.dot(on_face.n_in_O)), 0.2, 1e-12);
+}
+
+TEST(InitialPushingPoint, BadInputIsRejected) {
+  const models::BoxModel model = Catalog("ice-tea");
+  EXPECT_THROW(CalcInitialPushingPoint(model.support_O(), Pose2(), {std::nan(""), 0.0}, 0.01), std::invalid_argument);
+  EXPECT_THROW(CalcInitialPushingPoint(model.support_O(), Pose2(), {1.0, 0.0}, -0.01), std::invalid_argument);
+  EXPECT_THROW(CalcPushingPointOnFace(model.support_O(), 4, 0.0, 0.01), std::invalid_argument);
+  EXPECT_THROW(CalcPushingPointOnFace(model.support_O(), 0, 2.0, 0.01), std::invalid_argument);
+}
+
+class PushControllerTest : public ::testing::Test {
+ protected:
+  models::BoxModel model_ = Catalog("ice-tea");
+  PushController controller_{model_};
+  static constexpr double kRadius = 0.01;
+  // the finger centre touching the −x face at offset y (in O) of an object at X
+  static Eigen::Vector2d FingerOnMinusX(const Pose2& X, double y) { return X * Eigen::Vector2d(-0.045 - kRadius, y); }
+};
+
+TEST_F(PushControllerTest, OnTheGoalLinePushesStraightThroughO) {
+  const Pose2 X(0.5, 0.0, 0.0), goal(0.8, 0.0, 0.0);
+  const PushCommand c = controller_.Compute(X, FingerOnMinusX(X, 0.0), kRadius, goal);
+  ASSERT_EQ(c.status, PushStatus::kPushing);
+  EXPECT_NEAR(c.v_WF.x(), controller_.params().speed_mps, 1e-12);
+  EXPECT_NEAR(c.v_WF.y(), 0.0, 1e-12);
+  EXPECT_NEAR(c.xi_rad, 0.0, 1e-12);
+}
+
+TEST_F(PushControllerTest, TurnsTowardsTheAuxiliaryDirectionAndStaysInTheCone) {
+  // the goal is to the left (+y) with the same heading: φ_a > 0, so the object must turn left (ω > 0)
+  const Pose2 X(0.5, 0.0, 0.0), goal(0.8, 0.05, 0.0);
+  const Eigen::Vector2d p_WF = FingerOnMinusX(X, 0.0);
+  const PushCommand c = controller_.Compute(X, p_WF, kRadius, goal);
+  ASSERT_EQ(c.status, PushStatus::kPushing);
+  EXPECT_GT(c.phi_a_rad, 0.0);
+  const Eigen::Vector2d p_OC(-0.045, 0.0), n_in(1.0, 0.0);
+  const Eigen::Vector2d v_O = X.RotateToChild(c.v_WF);
+  const Eigen::Vector3d V = model_.sliding().CalcM(p_OC) * v_O;
+  EXPECT_GT(V.z(), 0.0);
+  // the command sticks with the believed friction (the cone with the margin is inside the full cone)
+  const mechanics::MotionCone cone =
+      model_.sliding().CalcMotionCone(p_OC, n_in, model_.params().mu_finger.mu_kinetic);
+  EXPECT_EQ(cone.Classify(v_O), mechanics::ContactMode::kSticking);
+  // a goal far to the side asks for more than the cone: the command is cut to the cone's edge (with the margin)
+  const PushCommand hard = controller_.Compute(X, p_WF, kRadius, Pose2(0.6, 0.3, 0.0));
+  EXPECT_TRUE(hard.cone_limited);
+  // on the reduced cone's edge: its force direction leans atan((1 − margin) μ) from the normal
+  const Eigen::Vector2d v_hard = X.RotateToChild(hard.v_WF);
+  EXPECT_EQ(cone.Classify(v_hard), mechanics::ContactMode::kSticking);
+  const Eigen::Vector2d F = model_.sliding().CalcB(p_OC).inverse() * v_hard;
+  EXPECT_NEAR(std::abs(F.y() / F.x()),
+              (1.0 - controller_.params().cone_margin) * model_.params().mu_finger.mu_kinetic, 1e-9);
+}
+
+TEST_F(PushControllerTest, StopsOnPositionAndOrientation) {
+  const Pose2 goal(0.8, 0.0, 0.0);
+  // at the goal but turned by 5°: not reached (the original stopped on position only)
+  Pose2 X(0.8, 0.0, 5.0 * kPi / 180.0);
+  EXPECT_NE(controller_.Compute(X, FingerOnMinusX(X, 0.0), kRadius, goal).status, PushStatus::kReached);
+  // within both tolerances: reached
+  X = Pose2(0.8 - 0.0003, 0.0, 0.001);
+  EXPECT_EQ(controller_.Compute(X, FingerOnMinusX(X, 0.0), kRadius, goal).status, PushStatus::kReached);
+  // beyond the goal line with an error: passed (pushing on would only make it worse)
+  X = Pose2(0.805, 0.004, 0.0);
+  EXPECT_EQ(controller_.Compute(X, FingerOnMinusX(X, 0.0), kRadius, goal).status, PushStatus::kPassed);
+  // the finger 2 cm off the face: no contact, no command
+  X = Pose2(0.5, 0.0, 0.0);
+  const PushCommand off = controller_.Compute(X, X * Eigen::Vector2d(-0.075, 0.0), kRadius, goal);
+  EXPECT_EQ(off.status, PushStatus::kNoContact);
+  EXPECT_EQ(off.v_WF.norm(), 0.0);
+}
+
+TEST_F(PushControllerTest, SlowsDownNearTheGoal) {
+  const Pose2 goal(0.8, 0.0, 0.0);
+  const Pose2 far(0.5, 0.0, 0.0), near(0.79, 0.0, 0.0);
+  const double v_far = controller_.Compute(far, FingerOnMinusX(far, 0.0), kRadius, goal).v_forward_mps;
+  const double v_near = controller_.Compute(near, FingerOnMinusX(near, 0.0), kRadius, goal).v_forward_mps;
+  EXPECT_NEAR(v_far, controller_.params().speed_mps, 1e-12);
+  EXPECT_LT(v_near, 0.5 * v_far);
+  EXPECT_GE(v_near, controller_.params().min_speed_mps - 1e-12);
+}
+
+TEST(PushControllerParams, InvalidFieldsAreNamed) {
+  PushControllerParams p;
+  p.cone_margin = 1.0;
+  try {
+    p.Validate();
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cone_margin"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace oms::control

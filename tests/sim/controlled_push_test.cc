@@ -1,0 +1,115 @@
+// The main job in the simulator: approach, push to a goal pose, stop, retreat — and declining honestly.
+#include "oms/sim/controlled_push.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "oms/models/object_catalog.h"
+
+namespace oms::sim {
+namespace {
+
+using geometry::Pose2;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+ControlledPushRequest Request(const char* object, const Pose2& start, const Pose2& goal, TruthKind world) {
+  ControlledPushRequest q;
+  q.truth = *models::FindCatalogObject(object);
+  q.believed = q.truth;
+  q.start = start;
+  q.goal = goal;
+  q.world = world;
+  return q;
+}
+
+TEST(PerturbParams, EveryParameterWithinTheBoundAndSeeded) {
+  const models::BoxParams truth = *models::FindCatalogObject("coffee");
+  const models::BoxParams a = PerturbParams(truth, 0.2, 5), b = PerturbParams(truth, 0.2, 5);
+  const models::BoxParams c = PerturbParams(truth, 0.2, 6);
+  EXPECT_EQ(a.mass_kg, b.mass_kg);
+  EXPECT_NE(a.mass_kg, c.mass_kg);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(a.dimensions_m[i] / truth.dimensions_m[i] - 1.0), 0.2 + 1e-12);
+  EXPECT_LE(std::abs(a.mass_kg / truth.mass_kg - 1.0), 0.2 + 1e-12);
+  EXPECT_LE(a.mu_table.mu_kinetic, a.mu_table.mu_static);
+  EXPECT_LE(a.mu_finger.mu_kinetic, a.mu_finger.mu_static);
+  EXPECT_LE(std::abs(a.mu_finger.mu_static / truth.mu_finger.mu_static - 1.0), 0.2 + 1e-12);
+  const models::BoxParams same = PerturbParams(truth, 0.0, 5);
+  EXPECT_EQ(same.dimensions_m, truth.dimensions_m);
+  EXPECT_EQ(same.mu_table.mu_kinetic, truth.mu_table.mu_kinetic);
+  EXPECT_THROW(PerturbParams(truth, 1.0, 1), std::invalid_argument);
+  EXPECT_THROW(PerturbParams(truth, std::nan(""), 1), std::invalid_argument);
+}
+
+// Ideal sensors, the controller's own model as the world: the law alone, from the start pose of fig. 5.8(b)
+TEST(ControlledPush, ReachesTheThesisGoalOnItsOwnModel) {
+  ControlledPushRequest q = Request("ice-tea", Pose2(0.96, -0.28, 0.0), Pose2(0.7, -0.12, 0.0), TruthKind::kEllipsoid);
+  q.sensor_noise = false;
+  const ControlledPushResult r = RunControlledPush(q);
+  EXPECT_FALSE(r.declined);
+  EXPECT_TRUE(r.reached) << r.end_reason;
+  EXPECT_LT(r.final_error_m, 0.001);
+  EXPECT_LT(r.final_error_rad, 0.5 * kDeg);
+  EXPECT_EQ(r.faces_touched, 1);
+  EXPECT_LT(r.finger_slip_fraction, 0.05);
+  EXPECT_GT(r.feasibility.candidates_tried, 1);
+}
+
+// the exact truth (its own friction integral and the simulator's default sensor noise, latency, calibration offset,
+// dropped frames and outliers), believed parameters exact: the fig. 5.8(b) start is reached within the success bounds
+TEST(ControlledPush, ReachesTheThesisGoalInTheExactWorldWithNoise) {
+  ControlledPushRequest q = Request("ice-tea", Pose2(0.96, -0.28, 0.0), Pose2(0.7, -0.12, 0.0), TruthKind::kExact);
+  q.seed = 3;
+  const ControlledPushResult r = RunControlledPush(q);
+  EXPECT_TRUE(r.reached) << r.end_reason << " " << r.final_error_m << " m " << r.final_error_rad / kDeg << " deg";
+  EXPECT_LT(r.final_error_m, 0.005);
+  EXPECT_LT(r.final_error_rad, 2.0 * kDeg);
+}
+
+// a pure rotation in place cannot be done in one forward push: declined, with a reason; forced, it really fails
+TEST(ControlledPush, DeclinesAPureRotationHonestly) {
+  ControlledPushRequest q = Request("ice-tea", Pose2(0.8, -0.2, 0.0), Pose2(0.8, -0.2, 30.0 * kDeg), TruthKind::kEllipsoid);
+  q.sensor_noise = false;
+  const ControlledPushResult declined = RunControlledPush(q);
+  ASSERT_TRUE(declined.declined);
+  EXPECT_FALSE(declined.reached);
+  EXPECT_EQ(declined.end_reason, "declined");
+  EXPECT_NE(declined.feasibility.reason.find("own model"), std::string::npos) << declined.feasibility.reason;
+  q.run_declined = true;
+  const ControlledPushResult forced = RunControlledPush(q);
+  EXPECT_TRUE(forced.declined);
+  EXPECT_FALSE(forced.reached);
+  EXPECT_GT(std::max(forced.final_error_m / 0.005, forced.final_error_rad / (2.0 * kDeg)), 1.0);
+}
+
+// a goal too close for the turn it needs: declined, and the start that would do is reported farther away
+TEST(ControlledPush, SaysHowMuchFartherTheObjectWouldNeedToStart) {
+  ControlledPushRequest q =
+      Request("cereal", Pose2(0.8, -0.2, 0.0), Pose2(0.86, -0.2, 40.0 * kDeg), TruthKind::kEllipsoid);
+  q.sensor_noise = false;
+  const ControlledPushResult r = RunControlledPush(q);
+  ASSERT_TRUE(r.declined);
+  EXPECT_GT(r.feasibility.extra_distance_m, 0.0) << r.feasibility.reason;
+  EXPECT_NE(r.feasibility.reason.find("farther"), std::string::npos);
+  // and starting that much farther back, the planner accepts it
+  ControlledPushRequest farther = q;
+  const Eigen::Vector2d away = (q.start.translation() - q.goal.translation()).normalized();
+  farther.start = q.start.Translated(away * r.feasibility.extra_distance_m);
+  EXPECT_TRUE(CheckFeasibility(farther).feasible);
+}
+
+TEST(ControlledPush, SameSeedSameLog) {
+  ControlledPushRequest q = Request("coffee", Pose2(0.9, -0.25, 0.1), Pose2(0.7, -0.12, 0.0), TruthKind::kEllipsoid);
+  std::ostringstream a, b;
+  JsonlLog log_a(a), log_b(b);
+  const ControlledPushResult ra = RunControlledPush(q, &log_a);
+  const ControlledPushResult rb = RunControlledPush(q, &log_b);
+  EXPECT_EQ(a.str(), b.str());
+  EXPECT_GT(a.str().size(), 1000u);
+  EXPECT_EQ(ra.final_pose.x(), rb.final_pose.x());
+}
+
+}  // namespace
+}  // namespace oms::sim
