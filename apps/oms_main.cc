@@ -372,6 +372,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   q.world = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
   q.seed = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
   q.believed = oms::sim::PerturbParams(q.truth, mismatch, q.seed);
+  q.believed_uncertainty = mismatch;
   q.run_declined = force;
   oms::sim::ControlledPushResult r;
   WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunControlledPush(q, log); });
@@ -397,6 +398,7 @@ oms::sim::ControlledPushRequest BenchTrial(const BoxParams& object, oms::sim::Tr
   q.goal = oms::geometry::Pose2(q.start.x() + distance * std::cos(direction),
                                 q.start.y() + distance * std::sin(direction), q.start.theta() + dyaw);
   q.believed = oms::sim::PerturbParams(object, mismatch, q.seed);
+  q.believed_uncertainty = mismatch;
   return q;
 }
 

@@ -171,17 +171,17 @@ PushingPoint PushController::InitialPushingPoint(const geometry::Pose2& X_WO, co
 }
 
 PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WF, double finger_radius_m,
-                                    const geometry::Pose2& X_WG) const {
+                                    const geometry::Pose2& X_WG, double face_offset_m) const {
   PushCommand out;
   const geometry::Polygon& outline = model_.support_O();
   // the contact: the outline point nearest the finger centre
   const Eigen::Vector2d p_OF = X_WO.TransformToChild(p_WF);
   const geometry::BoundaryPoint bp = outline.NearestBoundaryPoint(p_OF);
-  const double gap = (bp.inside ? -bp.distance : bp.distance) - finger_radius_m;
+  const double gap = (bp.inside ? -bp.distance : bp.distance) - finger_radius_m - face_offset_m;
   const Eigen::Vector2d e_W = X_WO.translation() - X_WG.translation();
   out.position_error_m = e_W.norm();
   out.yaw_error_rad = geometry::WrapAngle(X_WO.theta() - X_WG.theta());
-  if (gap > 0.5 * finger_radius_m || bp.inside) return out;  // kNoContact
+  if (std::abs(gap) > 0.5 * finger_radius_m) return out;  // kNoContact
 
   out.edge = bp.edge;
   const Eigen::Vector2d p_OC = bp.point;

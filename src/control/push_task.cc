@@ -9,7 +9,8 @@ namespace oms::control {
 // ---- tracker ----
 
 PoseTracker::PoseTracker(const models::BoxModel& model, const Params& params) : model_(model), params_(params) {
-  bias_cov_ = Eigen::Matrix2d::Identity() * (params_.bias_prior_std_m * params_.bias_prior_std_m);
+  const double b2 = params_.bias_prior_std_m * params_.bias_prior_std_m;
+  cov_ = Eigen::Vector3d(b2, b2, params_.face_offset_prior_std_m * params_.face_offset_prior_std_m).asDiagonal();
 }
 
 void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen::Vector2d& v_WF, double radius_m,
@@ -21,7 +22,19 @@ void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen
   if (touching && p_WF.allFinite() && v_WF.allFinite()) {
     const Eigen::Vector2d p_OF = X_.TransformToChild(p_WF);
     const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OF);
-    if (!bp.inside) {
+    // the finger centre's signed distance from the believed outline; inside it is possible when the real box is
+    // smaller than believed
+    const double sd = bp.inside ? -bp.distance : bp.distance;
+    const bool on_edge = bp.edge_param > 0.0 && bp.edge_param < 1.0;
+    if (on_edge && std::abs(sd - radius_m - state_.z()) < 0.5 * radius_m + 0.01) {
+      if (bp.edge != face_edge_) {
+        // a new face: its size error is unknown again
+        face_edge_ = bp.edge;
+        state_.z() = 0.0;
+        cov_.row(2).setZero();
+        cov_.col(2).setZero();
+        cov_(2, 2) = params_.face_offset_prior_std_m * params_.face_offset_prior_std_m;
+      }
       const Eigen::Vector2d n_in = -bp.normal;
       const Eigen::Vector2d v_F_O = X_.RotateToChild(v_WF);
       if (v_F_O.dot(n_in) > 0.0) {
@@ -29,23 +42,26 @@ void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen
             model_.sliding().CalcPush(bp.point, n_in, v_F_O, model_.params().mu_finger.mu_kinetic);
         X_ = X_.Integrate(push.V_WO_O, dt);
       }
-      // the force sensor says the finger touches: its (proprioceptive, precise) centre is one radius from the face,
-      // so the gap measures the camera bias along the normal: z = −gap = (b − b̂)·n. Kalman update of b̂, and the
-      // estimate (and its history, predicted in the same frame) moves by the change
-      const double gap = bp.distance - radius_m;
+      // the force sensor says the finger touches: its (proprioceptive, precise) centre is one radius from the real
+      // face, so z = sd − r − δ̂ = (δ − δ̂) − (b − b̂)·n. Kalman update of (b̂, δ̂); the estimate (and its history,
+      // predicted in the same frame) moves by −Δb̂
       const Eigen::Vector2d n_W = X_.RotateToParent(bp.normal);
-      bias_cov_ += Eigen::Matrix2d::Identity() * (params_.bias_walk_std_m * params_.bias_walk_std_m);
-      const Eigen::Vector2d Pn = bias_cov_ * n_W;
-      const double S = n_W.dot(Pn) + params_.bias_touch_std_m * params_.bias_touch_std_m;
-      const Eigen::Vector2d K = Pn / S;
-      const Eigen::Vector2d delta = K * (-gap);
-      bias_ += delta;
-      bias_cov_ -= K * Pn.transpose();
-      bias_cov_ = 0.5 * (bias_cov_ + bias_cov_.transpose());
-      X_ = X_.Translated(-delta);
+      const Eigen::Vector3d H(-n_W.x(), -n_W.y(), 1.0);
+      const double walk = params_.bias_walk_std_m * params_.bias_walk_std_m;
+      cov_ += Eigen::Vector3d(walk, walk, walk).asDiagonal().toDenseMatrix();
+      const Eigen::Vector3d PH = cov_ * H;
+      const double S = H.dot(PH) + params_.bias_touch_std_m * params_.bias_touch_std_m;
+      const Eigen::Vector3d K = PH / S;
+      const double z = sd - radius_m - state_.z();
+      const Eigen::Vector3d delta = K * z;
+      state_ += delta;
+      cov_ -= K * PH.transpose();
+      cov_ = 0.5 * (cov_ + cov_.transpose());
+      const Eigen::Vector2d shift = -delta.head<2>();
+      X_ = X_.Translated(shift);
       for (int i = 0; i < size_; ++i) {
         Entry& e = history_[(head_ - i + kHistory) % kHistory];
-        e.X = e.X.Translated(-delta);
+        e.X = e.X.Translated(shift);
       }
     }
   }
@@ -57,7 +73,7 @@ void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen
 void PoseTracker::OnCamera(const sim::CameraReading& raw) {
   if (!raw.X_WO.vector().allFinite()) return;
   sim::CameraReading frame = raw;
-  frame.X_WO = raw.X_WO.Translated(-bias_);
+  frame.X_WO = raw.X_WO.Translated(-state_.head<2>());
   if (!initialized_) {
     initialized_ = true;
     X_ = frame.X_WO;
@@ -227,7 +243,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         phase_start_s_ = t_s;
         break;
       }
-      last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_);
+      last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, tracker_.face_offset());
       if (last_.status == PushStatus::kReached || last_.status == PushStatus::kPassed) {
         Finish(ToString(last_.status), t_s);
         break;

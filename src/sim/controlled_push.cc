@@ -43,7 +43,10 @@ bool Success(const ControlledPushRequest& q, const ControlledPushResult& r) {
 ControlledPushResult Run(const ControlledPushRequest& q, JsonlLog* log) {
   const Scenario s = MakeControlledScenario(q);
   const models::BoxModel believed(q.believed);
-  control::PushTask task(believed, q.goal, q.task);
+  control::PushTaskParams task_params = q.task;
+  const double half = 0.5 * std::max(q.believed.dimensions_m.x(), q.believed.dimensions_m.y());
+  task_params.tracker.face_offset_prior_std_m = std::max(1e-4, q.believed_uncertainty * half / std::sqrt(3.0));
+  control::PushTask task(believed, q.goal, task_params);
   World world(s);
   world.SetLog(log);
   ControlledPushResult out;

@@ -183,6 +183,49 @@ TEST(Cli, SimulateFailuresLeaveNoPartialLog) {
   std::remove(bad.c_str());
 }
 
+// the main job: the contract fields of `oms push --from --to` (issue: control), in the robot frame W, degrees
+TEST(Cli, ControlledPushReachesTheThesisGoalAndReportsTheContractFields) {
+  const std::string log = Scratch("push.jsonl");
+  const json j = Json("push ice-tea --from 0.96,-0.28,0 --to 0.7,-0.12,0 --world ellipsoid --seed 2 --log " + log +
+                      " --json");
+  EXPECT_TRUE(j["reached"].get<bool>());
+  EXPECT_FALSE(j["declined"].get<bool>());
+  EXPECT_LT(j["final_error_mm"].get<double>(), 5.0);
+  EXPECT_LT(j["final_error_deg"].get<double>(), 2.0);
+  EXPECT_GT(j["duration_s"].get<double>(), 5.0);
+  EXPECT_EQ(j["faces_touched"].get<int>(), 1);
+  EXPECT_GE(j["finger_slip_fraction"].get<double>(), 0.0);
+  EXPECT_LE(j["finger_slip_fraction"].get<double>(), 1.0);
+  EXPECT_NEAR(j["final_pose"]["x_m"].get<double>(), 0.7, 0.005);
+  EXPECT_NEAR(j["final_pose"]["y_m"].get<double>(), -0.12, 0.005);
+  EXPECT_TRUE(j["reason"].is_null());
+  std::ifstream in(log);
+  std::string first;
+  ASSERT_TRUE(std::getline(in, first));
+  EXPECT_EQ(json::parse(first)["type"], "header");
+  std::remove(log.c_str());
+  // a pure rotation in place: declined with a reason, nothing pushed
+  const json d = Json("push ice-tea --from 0.8,-0.2,0 --to 0.8,-0.2,30 --world ellipsoid --json");
+  EXPECT_TRUE(d["declined"].get<bool>());
+  EXPECT_FALSE(d["reached"].get<bool>());
+  EXPECT_THAT(d["reason"].get<std::string>(), HasSubstr("own model"));
+  // the old form without --from/--to is the open-loop prediction, unchanged
+  EXPECT_TRUE(Json("push ice-tea --json").contains("final_pose"));
+}
+
+TEST(Cli, BenchControlReportsRates) {
+  const json j = Json("bench control --object coffee --trials 4 --world ellipsoid --mismatch 0 --seed 3 --json");
+  EXPECT_EQ(j["trials"].get<int>(), 4);
+  const double s = j["success_rate"].get<double>(), d = j["declined_rate"].get<double>();
+  EXPECT_GE(s, 0.0);
+  EXPECT_LE(s + d, 1.0 + 1e-12);
+  EXPECT_TRUE(j["final_error_mm"].contains("median"));
+  EXPECT_TRUE(j["final_error_deg"].contains("p95"));
+  // seeded: the same figures again
+  EXPECT_EQ(Json("bench control --object coffee --trials 4 --world ellipsoid --mismatch 0 --seed 3 --json")["final_error_mm"],
+            j["final_error_mm"]);
+}
+
 TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
   struct Case {
     std::string args;
@@ -208,6 +251,14 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"simulate /nonexistent.yaml --json", 1, "cannot open scenario file"},
       {"simulate " + std::string(OMS_SOURCE_DIR) + "/examples/scenarios/push_ellipsoid.yaml --world bullet --json", 2, "bullet"},
       {"bench nothing --json", 2, "nothing"},
+      {"push ice-tea --from 0.9,-0.2 --to 0.7,-0.1,0 --json", 1, "--from: expected X,Y,YAW"},
+      {"push ice-tea --from 0.9,-0.2,0 --to 0.7,abc,0 --json", 1, "--to: expected X,Y,YAW"},
+      {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,nan --json", 1, "--to: expected X,Y,YAW"},
+      {"push ice-tea --from 0.9,-0.2,0 --json", 1, "--from and --to go together"},
+      {"push teapot --from 0.9,-0.2,0 --to 0.7,-0.1,0 --json", 1, "unknown object 'teapot'"},
+      {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --mismatch 2 --json", 2, "--mismatch"},
+      {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --world bullet --json", 2, "bullet"},
+      {"bench control --object ice-tea --trials 0 --json", 1, "--trials"},
   };
   for (const auto& c : cases) {
     const CliRun r = Oms(c.args);

@@ -105,9 +105,11 @@ class PushController {
   const PushControllerParams& params() const { return params_; }
 
   /// One control step from the estimated object pose X_WO, the measured fingertip centre p_WF [m] (W, planar) with
-  /// radius `finger_radius_m`, and the goal pose X_WG of the object. Allocation-free.
+  /// radius `finger_radius_m`, and the goal pose X_WG of the object. `face_offset_m` (δ̂, PoseTracker) says how far
+  /// the real face lies outside the believed one; the finger touches when its centre is r + δ̂ off the believed
+  /// face (±r/2). Allocation-free.
   PushCommand Compute(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WF, double finger_radius_m,
-                      const geometry::Pose2& X_WG) const;
+                      const geometry::Pose2& X_WG, double face_offset_m = 0.0) const;
 
   /// The largest curvature [rad/m] of P's path the finger cone allows with the contact at p_OC.
   double MaxCurvature(const Eigen::Vector2d& p_OC) const;

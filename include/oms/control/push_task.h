@@ -20,8 +20,9 @@ namespace oms::control {
 ///
 /// The camera's constant calibration offset is estimated by touch: while the force sensor says the finger touches,
 /// the finger centre (proprioception, in W) lies one radius off the face, so the estimate's gap g measures the
-/// camera's position bias b along the face normal n (g = −(b − b̂)·n). A 2-D Kalman filter on b takes these as the
-/// object turns (n sweeps) and subtracts b̂ from every frame (docs/control.md).
+/// camera's position bias b along the face normal n, and how far the real face lies outside the believed one (δ, a
+/// size error): g = δ − δ̂ − (b − b̂)·n. A 3-state Kalman filter on (b, δ) takes these as the object turns (n sweeps
+/// in W while δ stays with the face), subtracts b̂ from every frame and hands δ̂ to the law (docs/control.md).
 class PoseTracker {
  public:
   struct Params {
@@ -33,6 +34,7 @@ class PoseTracker {
     double bias_prior_std_m = 0.005;    ///< prior std of the camera's position bias per axis [m]
     double bias_touch_std_m = 0.001;    ///< std of one touch measurement of it [m]
     double bias_walk_std_m = 2e-5;      ///< random walk of the bias per touch update [m]
+    double face_offset_prior_std_m = 0.01;  ///< prior std of δ (believed half-size error) [m]
   };
   PoseTracker(const models::BoxModel& model, const Params& params);
   PoseTracker(const models::BoxModel& model) : PoseTracker(model, Params{}) {}
@@ -42,7 +44,9 @@ class PoseTracker {
   double time() const { return t_; }
   int outliers_rejected() const { return rejected_; }
   /// Estimated camera position bias b̂ (camera minus truth) [m, W].
-  const Eigen::Vector2d& camera_bias() const { return bias_; }
+  Eigen::Vector2d camera_bias() const { return state_.head<2>(); }
+  /// Estimated offset δ̂ of the touched face: the real face lies this far outside the believed one [m].
+  double face_offset() const { return state_.z(); }
   int resets() const { return resets_; }
 
   /// Moves the estimate to time t_s with the finger (centre p_WF, velocity v_WF, radius) pushing if `touching`.
@@ -64,8 +68,9 @@ class PoseTracker {
   std::array<Entry, kHistory> history_{};
   int head_ = 0, size_ = 0;
   int consecutive_outliers_ = 0, rejected_ = 0, resets_ = 0;
-  Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d bias_cov_ = Eigen::Matrix2d::Zero();
+  Eigen::Vector3d state_ = Eigen::Vector3d::Zero();  // (b̂_x, b̂_y, δ̂)
+  Eigen::Matrix3d cov_ = Eigen::Matrix3d::Zero();
+  int face_edge_ = -1;  // the face δ̂ belongs to
 };
 
 /// Phases of one push, in order.

@@ -21,6 +21,9 @@ models::BoxParams PerturbParams(const models::BoxParams& truth, double mismatch,
 struct ControlledPushRequest {
   models::BoxParams truth;
   models::BoxParams believed;
+  /// How uncertain the believed parameters are (relative, like PerturbParams' F): sets the tracker's prior on the
+  /// size error of the pushed face (F × the larger half-size / √3, the std of a uniform error), at least 0.1 mm.
+  double believed_uncertainty = 0.0;
   geometry::Pose2 start, goal;
   TruthKind world = TruthKind::kExact;
   std::uint64_t seed = 1;
