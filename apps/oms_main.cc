@@ -261,6 +261,35 @@ json Simulate(const std::string& path, const std::string& world, long long seed,
   if (!world.empty()) s.truth = oms::sim::ParseTruthKind(world);
   if (seed >= 0) s.seed = static_cast<std::uint64_t>(seed);
   s.Validate();
+  if (s.controlled) {
+    // the controller drives the finger to the scenario's goal
+    oms::sim::ControlledPushResult c;
+    std::int64_t records = 0;
+    WithLog(log_path, [&](oms::sim::JsonlLog* log) {
+      c = oms::sim::RunControlledScenario(s, log);
+      records = log ? log->records() : 0;
+    });
+    const double deg = 180.0 / std::numbers::pi;
+    return {{"scenario", path},
+            {"object", s.object.name},
+            {"world", std::string(oms::sim::TruthKindName(s.truth))},
+            {"seed", s.seed},
+            {"controlled", true},
+            {"goal", {{"x_m", s.goal->x()}, {"y_m", s.goal->y()}, {"yaw_deg", s.goal->theta() * deg}}},
+            {"final_pose", {{"x_m", c.final_pose.x()}, {"y_m", c.final_pose.y()}, {"yaw_deg", c.final_pose.theta() * deg}}},
+            {"distance_pushed_m", (c.final_pose.translation() - s.initial_pose.translation()).norm()},
+            {"reached", c.reached},
+            {"declined", c.declined},
+            {"end_reason", c.end_reason},
+            {"final_error_mm", 1e3 * c.final_error_m},
+            {"final_error_deg", c.final_error_rad * deg},
+            {"faces_touched", c.faces_touched},
+            {"finger_slip_fraction", c.finger_slip_fraction},
+            {"contact_time_s", c.push_time_s},
+            {"duration_s", c.duration_s},
+            {"log", log_path.empty() ? json(nullptr) : json(log_path)},
+            {"log_records", records}};
+  }
   oms::sim::RunSummary r;
   WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunScripted(s, log); });
   const double deg = 180.0 / std::numbers::pi;
@@ -539,7 +568,7 @@ int main(int argc, char** argv) {
 
   std::string scenario_path, world, log_path;
   long long seed = -1;
-  auto* simulate = app.add_subcommand("simulate", "run a scenario in the simulator (scripted finger path)");
+  auto* simulate = app.add_subcommand("simulate", "run a scenario in the simulator (scripted finger path, or controlled to a goal)");
   simulate->add_option("SCENARIO", scenario_path, "scenario YAML file")->required();
   simulate->add_option("--world", world, "truth backend: ellipsoid, exact or mujoco (default: the scenario's)")
       ->check(CLI::IsMember({"ellipsoid", "exact", "mujoco"}));

@@ -40,8 +40,9 @@ bool Success(const ControlledPushRequest& q, const ControlledPushResult& r) {
          r.end_reason != "time_limit" && r.end_reason != "lost_contact";
 }
 
-ControlledPushResult Run(const ControlledPushRequest& q, JsonlLog* log) {
-  const Scenario s = MakeControlledScenario(q);
+// the task in the world of scenario `s` (q gives the goal, the belief and the success bounds; its own scenario
+// fields are not used)
+ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushRequest& q, JsonlLog* log) {
   const models::BoxModel believed(q.believed);
   control::PushTaskParams task_params = q.task;
   const double half = 0.5 * std::max(q.believed.dimensions_m.x(), q.believed.dimensions_m.y());
@@ -76,6 +77,10 @@ ControlledPushResult Run(const ControlledPushRequest& q, JsonlLog* log) {
   out.camera_outliers_rejected = task.tracker().outliers_rejected();
   out.reached = Success(q, out);
   return out;
+}
+
+ControlledPushResult Run(const ControlledPushRequest& q, JsonlLog* log) {
+  return RunInScenario(MakeControlledScenario(q), q, log);
 }
 
 }  // namespace
@@ -275,6 +280,35 @@ ControlledPushResult RunControlledPush(const ControlledPushRequest& q, JsonlLog*
   ControlledPushRequest chosen = q;
   if (q.check_feasibility) chosen.task = f.task;
   out = Run(chosen, log);
+  out.feasibility = f;
+  out.declined = declined;
+  return out;
+}
+
+ControlledPushResult RunControlledScenario(const Scenario& s, JsonlLog* log) {
+  if (!s.controlled || !s.goal) {
+    throw std::invalid_argument(s.source + ": not a controlled scenario (needs controlled: true and a goal)");
+  }
+  ControlledPushRequest q;
+  q.truth = s.object;
+  q.believed = s.object;
+  q.start = s.initial_pose;
+  q.goal = *s.goal;
+  q.world = s.truth;
+  q.seed = s.seed;
+  q.task.finger_radius_m = s.finger.radius_m;
+  q.task.time_limit_s = std::max(1.0, s.duration_s - 1.0);
+  q.force_sensor = s.force_sensor;
+  q.finger_sensor = s.finger_sensor;
+  q.camera = s.camera;
+  q.perturbations = s.perturbations;
+  ControlledPushResult out;
+  out.feasibility = CheckFeasibility(q);
+  out.declined = !out.feasibility.feasible;
+  q.task = out.feasibility.task;
+  const Feasibility f = out.feasibility;
+  const bool declined = out.declined;
+  out = RunInScenario(s, q, log);
   out.feasibility = f;
   out.declined = declined;
   return out;

@@ -28,7 +28,7 @@ class ScenarioReader {
   Scenario Read(std::string_view text, std::string_view source) {
     const YAML::Node root = r_.LoadMapping(text, "scenario fields (object, truth, finger, path, ...)");
     r_.RejectUnknown(root,
-                     {"object", "initial_pose", "truth", "seed", "duration_s", "dt_s", "finger", "path", "controlled",
+                     {"object", "initial_pose", "truth", "seed", "duration_s", "dt_s", "finger", "path", "controlled", "goal",
                       "sensors", "perturbations", "quasi_static", "exact", "mujoco"},
                      "");
     Scenario s;
@@ -44,6 +44,9 @@ class ScenarioReader {
     if (root["path"]) Path(root["path"], s);
     if (!s.controlled && s.waypoints.empty()) r_.Fail("field 'path' is required (a list of waypoints) unless controlled: true");
     if (s.controlled && !s.waypoints.empty()) r_.Fail("field 'path' and 'controlled: true' exclude each other");
+    if (root["goal"]) s.goal = Pose(root["goal"], "goal");
+    if (s.controlled && !s.goal) r_.Fail("field 'goal' is required when controlled: true");
+    if (!s.controlled && s.goal) r_.Fail("field 'goal' needs controlled: true (a scripted path has no goal)");
     if (root["sensors"]) Sensors(root["sensors"], s);
     if (root["perturbations"]) Perturbations(root["perturbations"], s);
     if (root["quasi_static"]) QuasiStatic(root["quasi_static"], s.quasi_static);

@@ -158,7 +158,7 @@ void World::LogStep(const Eigen::Vector3d& v_cmd_W) {
 RunSummary RunScripted(const Scenario& scenario, JsonlLog* log) {
   if (scenario.controlled) {
     throw std::invalid_argument(scenario.source + ": the scenario is 'controlled': it needs a controller to drive the "
-                                "finger (oms push), not a scripted run");
+                                "finger (RunControlledScenario), not a scripted run");
   }
   World world(scenario);
   world.SetLog(log);

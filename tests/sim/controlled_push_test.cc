@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "oms/models/object_catalog.h"
+#include "oms/sim/scenario.h"
 
 namespace oms::sim {
 namespace {
@@ -98,6 +99,21 @@ TEST(ControlledPush, SaysHowMuchFartherTheObjectWouldNeedToStart) {
   const Eigen::Vector2d away = (q.start.translation() - q.goal.translation()).normalized();
   farther.start = q.start.Translated(away * r.feasibility.extra_distance_m);
   EXPECT_TRUE(CheckFeasibility(farther).feasible);
+}
+
+// the shipped controlled scenario: exact truth, default sensors, a poke mid-push, the finger starting behind the box
+TEST(ControlledPush, TheControlledExampleScenarioReachesItsGoal) {
+  const Scenario s = LoadScenario(std::string(OMS_SOURCE_DIR) + "/examples/scenarios/push_controlled.yaml");
+  ASSERT_TRUE(s.controlled);
+  const ControlledPushResult r = RunControlledScenario(s);
+  EXPECT_FALSE(r.declined);
+  EXPECT_TRUE(r.reached) << r.end_reason << " " << r.final_error_m << " m " << r.final_error_rad / kDeg << " deg";
+  EXPECT_LT(r.final_error_m, 0.005);
+  EXPECT_EQ(r.faces_touched, 1);
+  Scenario scripted = s;
+  scripted.controlled = false;
+  scripted.goal.reset();
+  EXPECT_THROW(RunControlledScenario(scripted), std::invalid_argument);
 }
 
 TEST(ControlledPush, SameSeedSameLog) {

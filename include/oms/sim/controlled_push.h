@@ -80,4 +80,10 @@ Feasibility CheckFeasibility(const ControlledPushRequest& request);
 /// @throws std::invalid_argument / std::runtime_error from the scenario or the truth.
 ControlledPushResult RunControlledPush(const ControlledPushRequest& request, JsonlLog* log = nullptr);
 
+/// A `controlled: true` scenario: the controller (believing the scenario's object exactly) pushes from the
+/// scenario's finger start to its goal in the scenario's world — its truth, sensors and perturbations. The push is
+/// planned on the controller's own model first; a goal it declines is still pushed (the scenario asks for the run)
+/// and `declined` says so. @throws std::invalid_argument unless the scenario is controlled with a goal.
+ControlledPushResult RunControlledScenario(const Scenario& scenario, JsonlLog* log = nullptr);
+
 }  // namespace oms::sim

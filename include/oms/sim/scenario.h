@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,7 +64,8 @@ struct Scenario {
   double finger_height_m = 0.03;    ///< fingertip centre above the table [m]
   Eigen::Vector2d finger_start_W = Eigen::Vector2d::Zero();
   std::vector<Waypoint> waypoints;
-  bool controlled = false;          ///< the controller drives the finger (no waypoints)
+  bool controlled = false;          ///< the controller drives the finger (no waypoints) …
+  std::optional<geometry::Pose2> goal;  ///< … to this goal pose of O in W (required when controlled)
   ForceSensorParams force_sensor;
   FingerSensorParams finger_sensor;
   CameraParams camera;
