@@ -413,7 +413,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
 
 // a random trial of the control benchmark: start pose, and a goal 0.2–0.4 m away with a yaw within ±45° of the start
 oms::sim::ControlledPushRequest BenchTrial(const BoxParams& object, oms::sim::TruthKind world, std::uint64_t seed,
-                                           int trial, double mismatch) {
+                                           int trial, double mismatch, int pokes) {
   oms::sim::Rng rng(seed, 0x62656e6368000000ULL + static_cast<std::uint64_t>(trial));  // "bench" stream per trial
   oms::sim::ControlledPushRequest q;
   q.truth = object;
@@ -428,6 +428,17 @@ oms::sim::ControlledPushRequest BenchTrial(const BoxParams& object, oms::sim::Tr
                                 q.start.y() + distance * std::sin(direction), q.start.theta() + dyaw);
   q.believed = oms::sim::PerturbParams(object, mismatch, q.seed);
   q.believed_uncertainty = mismatch;
+  // strong pokes mid-push: the object jumps 10 mm in a random direction and turns by ±10°, 3 s apart from 6 s on
+  // (the push starts about 2.5 s in and lasts 10–15 s)
+  for (int k = 0; k < pokes; ++k) {
+    oms::sim::Perturbation p;
+    p.kind = oms::sim::Perturbation::Kind::kDisplace;
+    p.t_s = 6.0 + 3.0 * k;
+    const double a = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
+    p.d_W = 0.01 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    p.dyaw_rad = (rng.Uniform01() < 0.5 ? -10.0 : 10.0) / kDeg;
+    q.perturbations.push_back(p);
+  }
   return q;
 }
 
@@ -440,13 +451,14 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 json BenchControl(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
-                  int threads, bool list_trials) {
+                  int threads, bool list_trials, int pokes) {
   if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
   const BoxParams p = oms::models::ResolveObject(object);
   const auto kind = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
   const std::uint64_t s = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
   std::vector<oms::sim::ControlledPushRequest> reqs;
-  for (int i = 0; i < trials; ++i) reqs.push_back(BenchTrial(p, kind, s, i, mismatch));
+  if (pokes < 0 || pokes > 5) throw std::invalid_argument("--pokes must be in [0, 5]");
+  for (int i = 0; i < trials; ++i) reqs.push_back(BenchTrial(p, kind, s, i, mismatch, pokes));
   std::vector<oms::sim::ControlledPushResult> res(reqs.size());
   std::vector<std::string> errors(reqs.size());
   const int n_threads = std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
@@ -495,6 +507,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"seed", s},
             {"trials", trials},
             {"mismatch", mismatch},
+            {"pokes", pokes},
             {"success_rate", success / n},
             {"success_rate_attempted", attempted > 0 ? success / static_cast<double>(attempted) : 0.0},
             {"declined_rate", declined / n},
@@ -582,7 +595,7 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"truths", "control"}));
   std::string bench_object = "ice-tea", bench_world;
-  int bench_trials = 100, bench_threads = 0;
+  int bench_trials = 100, bench_threads = 0, bench_pokes = 0;
   long long bench_seed = -1;
   double bench_mismatch = 0.2;
   bool bench_list = false;
@@ -595,6 +608,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 0.99));
   bench->add_option("--threads", bench_threads, "control: worker threads (default: all cores)");
   bench->add_flag("--list", bench_list, "control: include every trial's result");
+  bench->add_option("--pokes", bench_pokes, "control: strong pokes (10 mm, 10 deg) per trial, 3 s apart from 6 s (default 0)");
   bench->add_flag("--json", as_json, "print one JSON object");
 
   auto* demo = app.add_subcommand("demo", "the main job: the box model on the built-in catalog");
@@ -621,7 +635,7 @@ int main(int argc, char** argv) {
       out = Demo();
     } else if (*bench) {
       out = bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
-                                                   bench_threads, bench_list)
+                                                   bench_threads, bench_list, bench_pokes)
                                     : BenchTruths();
     } else if (*simulate) {
       out = Simulate(scenario_path, world, seed, log_path);
