@@ -112,6 +112,12 @@ PushingPoint CalcPushingPointOnFace(const geometry::Polygon& support_O, int edge
   return out;
 }
 
+double AuxiliaryDirection(double x, double y, double k) { return std::atan2(-k * y, -x); }
+
+double AuxiliaryDirectionRate(double x, double y, double phi, double k, double floor_sq) {
+  return k * (x * std::sin(phi) - y * std::cos(phi)) / std::max(x * x + k * k * y * y, floor_sq);
+}
+
 void PushControllerParams::Validate() const {
   Require(std::isfinite(speed_mps) && speed_mps > 0, "speed_mps", speed_mps, "> 0");
   Require(std::isfinite(min_speed_mps) && min_speed_mps > 0 && min_speed_mps <= speed_mps, "min_speed_mps",
@@ -250,13 +256,13 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   const double x_A = std::min(x + params_.approach_line_m, 0.0);
   const double d_A = std::hypot(x_A, y);
   const double k = params_.homing_gain;
-  const double phi_a = std::atan2(-k * y, -x_A);
+  const double phi_a = AuxiliaryDirection(x_A, y, k);
   const double xi = geometry::WrapAngle(phi_a - phi);
   out.xi_rad = xi;
   out.phi_a_rad = phi_a;
   // dφ_a/ds along the path (x' = cos φ, y' = sin φ), its denominator floored near A where the near law takes over
   const double floor_sq = 0.25 * L * L;
-  const double dphi_a_ds = k * (x_A * std::sin(phi) - y * std::cos(phi)) / std::max(x_A * x_A + k * k * y * y, floor_sq);
+  const double dphi_a_ds = AuxiliaryDirectionRate(x_A, y, phi, k, floor_sq);
   const double curvature_far = dphi_a_ds + kappa_max * std::clamp(xi / params_.heading_saturation_rad, -1.0, 1.0);
   // near the goal: the approach line y = 0, y'' + 2ω_n y' + ω_n² y = 0 per metre (critically damped), converging
   // within L but asking no more curvature for 2 mm of offset than the cone gives

@@ -73,6 +73,21 @@ TEST(PushLawDerivation, NonholonomicPointMovesOnlyAlongThePushLine) {
   }
 }
 
+// the feed-forward's closed form against a central difference of φ_a along the path
+TEST(PushLawDerivation, AuxiliaryDirectionRateIsItsDerivativeAlongThePath) {
+  sim::Rng rng(11);
+  for (int i = 0; i < 200; ++i) {
+    const double x = -0.4 * rng.Uniform01() - 0.01, y = 0.4 * (rng.Uniform01() - 0.5);
+    const double phi = 2.0 * (rng.Uniform01() - 0.5), k = 1.5 + 2.0 * rng.Uniform01();
+    const double h = 1e-6;
+    const double numeric = (AuxiliaryDirection(x + h * std::cos(phi), y + h * std::sin(phi), k) -
+                            AuxiliaryDirection(x - h * std::cos(phi), y - h * std::sin(phi), k)) / (2.0 * h);
+    EXPECT_NEAR(AuxiliaryDirectionRate(x, y, phi, k), numeric, 1e-5 * (1.0 + std::abs(numeric)));
+  }
+  // small angles: the seed's φ_a = k η with η = atan(y/|x|) towards the goal
+  EXPECT_NEAR(AuxiliaryDirection(-0.3, 0.003, 2.5), 2.5 * std::atan2(-0.003, 0.3), 5e-6);  // (k³ − k) η³/3 apart
+}
+
 TEST(InitialPushingPoint, TheLineFromTheGoalThroughOHitsTheFarFace) {
   const models::BoxModel model = Catalog("ice-tea");
   // goal straight ahead in +x: push the −x face at its centre

@@ -39,6 +39,13 @@ PushingPoint CalcInitialPushingPoint(const geometry::Polygon& support_O, const g
 PushingPoint CalcPushingPointOnFace(const geometry::Polygon& support_O, int edge, double push_angle_rad,
                                     double corner_margin_m);
 
+/// The auxiliary direction φ_a = atan2(−k y, −x) [rad] for the nonholonomic point at (x, y) in its goal frame
+/// (x along the goal heading, x < 0 before the goal): the seed's φ_a = k η for small angles (eq. 5.7e).
+double AuxiliaryDirection(double x, double y, double k);
+/// dφ_a/ds [rad/m] along a path of heading φ (x' = cos φ, y' = sin φ): k (x sin φ − y cos φ)/(x² + k² y²), with the
+/// denominator floored at `floor_sq` [m²] (near the goal).
+double AuxiliaryDirectionRate(double x, double y, double phi, double k, double floor_sq = 0.0);
+
 /// Design parameters of the point-stabilizing law (docs/control.md). Every gain that depends on the object is
 /// derived from the model (c² = m_max²/f_max², the contact's r, the finger friction), not set per object.
 struct PushControllerParams {
