@@ -26,6 +26,7 @@
 #include "oms/sim/controlled_push.h"
 #include "oms/sim/jsonl_log.h"
 #include "oms/sim/random.h"
+#include "oms/sim/topple_slide_run.h"
 #include "oms/sim/truth_comparison.h"
 #include "oms/sim/world.h"
 
@@ -520,6 +521,43 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
   return j;
 }
 
+// oms slide / oms topple: the planned height executed in a world (mujoco by default)
+json ToppleSlide(const std::string& object, oms::mechanics::PushMode mode, double distance, const std::string& world,
+                 long long seed, const std::string& log_path) {
+  oms::sim::ToppleSlideRequest q;
+  q.object = oms::models::ResolveObject(object);
+  q.mode = mode;
+  if (mode == oms::mechanics::PushMode::kSlide) q.distance_m = distance;
+  q.world = world.empty() ? oms::sim::TruthKind::kMujoco : oms::sim::ParseTruthKind(world);
+  q.seed = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
+  oms::sim::ToppleSlideResult r;
+  WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunToppleSlide(q, log); });
+  json j = {{"object", q.object.name},
+            {"mode", std::string(oms::sim::PushModeName(mode))},
+            {"world", std::string(oms::sim::TruthKindName(q.world))},
+            {"feasible", r.feasible},
+            {"note", r.note},
+            {"height_m", r.feasible ? json(r.height_m) : json(nullptr)},
+            {"force_N", r.feasible ? json(r.force_N) : json(nullptr)},
+            {"force_low_N", r.force_low_N},
+            {"force_high_N", r.force_high_N},
+            {"tip_angle_deg", r.tip_angle_deg},
+            {"toppled", r.toppled},
+            {"slid_m", r.slid_m},
+            {"base_slid_m", r.base_slid_m},
+            {"tilt_max_deg", r.tilt_max_deg},
+            {"tilt_final_deg", r.tilt_final_deg},
+            {"yaw_change_deg", r.yaw_change_deg},
+            {"max_force_N", r.max_force_N},
+            {"mean_force_N", r.mean_force_N},
+            {"impact_force_N", r.impact_force_N},
+            {"push_m", r.push_m},
+            {"duration_s", r.duration_s},
+            {"log", log_path.empty() ? json(nullptr) : json(log_path)}};
+  if (mode == oms::mechanics::PushMode::kSlide) j["distance_m"] = q.distance_m;
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -611,6 +649,22 @@ int main(int argc, char** argv) {
   bench->add_option("--pokes", bench_pokes, "control: strong pokes (10 mm, 10 deg) per trial, 3 s apart from 6 s (default 0)");
   bench->add_flag("--json", as_json, "print one JSON object");
 
+  std::string ts_world, ts_log;
+  long long ts_seed = -1;
+  double slide_distance = std::nan("");
+  auto* slide_cmd = app.add_subcommand("slide", "slide the object by pushing at the planned sliding height (sec. 5.1)");
+  slide_cmd->add_option("OBJECT", object, "catalog name or YAML file")->required();
+  slide_cmd->add_option("--distance", slide_distance, "how far to push [m]")->required();
+  auto* topple_cmd = app.add_subcommand("topple", "topple the object by pushing at the planned toppling height");
+  topple_cmd->add_option("OBJECT", object, "catalog name or YAML file")->required();
+  for (auto* c : {slide_cmd, topple_cmd}) {
+    c->add_option("--world", ts_world, "truth backend (default mujoco; only mujoco can tip)")
+        ->check(CLI::IsMember({"ellipsoid", "exact", "mujoco"}));
+    c->add_option("--seed", ts_seed, "random seed (default 1)")->check(CLI::NonNegativeNumber);
+    c->add_option("--log", ts_log, "write the run as JSON Lines to this file");
+    c->add_flag("--json", as_json, "print one JSON object");
+  }
+
   auto* demo = app.add_subcommand("demo", "the main job: the box model on the built-in catalog");
   demo->add_flag("--json", as_json, "print one JSON object");
 
@@ -637,6 +691,10 @@ int main(int argc, char** argv) {
       out = bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                    bench_threads, bench_list, bench_pokes)
                                     : BenchTruths();
+    } else if (*slide_cmd) {
+      out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
+    } else if (*topple_cmd) {
+      out = ToppleSlide(object, oms::mechanics::PushMode::kTopple, 0.0, ts_world, ts_seed, ts_log);
     } else if (*simulate) {
       out = Simulate(scenario_path, world, seed, log_path);
     } else {

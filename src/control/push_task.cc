@@ -126,6 +126,7 @@ const char* ToString(TaskPhase phase) {
     case TaskPhase::kToPreContact: return "to_pre_contact";
     case TaskPhase::kApproach: return "approach";
     case TaskPhase::kPush: return "push";
+    case TaskPhase::kBackOff: return "back_off";
     case TaskPhase::kRetreat: return "retreat";
     case TaskPhase::kDone: return "done";
   }
@@ -140,6 +141,16 @@ PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG
       tracker_(believed, params.tracker) {}
 
 int PushTask::faces_touched() const { return std::popcount(faces_mask_); }
+
+void PushTask::Replace(int edge, double t_s) {
+  // a new point on the same face (one face per push), with the planned lean of the push line
+  point_ = CalcPushingPointOnFace(model_.support_O(), edge, params_.face_edge == edge ? params_.push_angle_rad : 0.0,
+                                  params_.controller.corner_margin_m);
+  phase_ = TaskPhase::kBackOff;
+  phase_start_s_ = t_s;
+  back_off_from_W_ = p_WF_.head<2>();
+  back_off_dir_W_ = -tracker_.estimate().RotateToParent(point_->n_in_O);
+}
 
 void PushTask::Finish(const std::string& reason, double t_s) {
   end_reason_ = reason;
@@ -243,7 +254,25 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         phase_start_s_ = t_s;
         break;
       }
+      // a poke (the tracker re-seeded) or a contact that drifted out of the cone's usable part: re-place the finger
+      if (tracker_.resets() != tracker_resets_seen_ && replacements_ < params_.max_replacements) {
+        tracker_resets_seen_ = tracker_.resets();
+        ++replacements_;
+        Replace(point_->edge, t_s);
+        break;
+      }
       last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, tracker_.face_offset());
+      if (last_.status == PushStatus::kPushing && touching_ && replacements_ < params_.max_replacements) {
+        const Eigen::Vector2d p_OC = model_.support_O().NearestBoundaryPoint(X.TransformToChild(p_WF_.head<2>())).point;
+        const Eigen::Vector2d h = -p_OC.normalized();
+        const double lean = std::acos(std::clamp(h.dot(point_->n_in_O), -1.0, 1.0));
+        if (last_.edge == point_->edge &&
+            lean > params_.replace_push_angle_share * controller_.ConeHalfAngle()) {
+          ++replacements_;
+          Replace(point_->edge, t_s);
+          break;
+        }
+      }
       if (last_.status == PushStatus::kReached || last_.status == PushStatus::kPassed) {
         Finish(ToString(last_.status), t_s);
         break;
@@ -256,6 +285,15 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
       }
       if (touching_ && last_.edge >= 0) faces_mask_ |= 1u << static_cast<unsigned>(last_.edge % 32);
       command_.head<2>() = last_.v_WF;
+      break;
+    }
+    case TaskPhase::kBackOff: {
+      if ((p_WF_.head<2>() - back_off_from_W_).norm() >= params_.standoff_m || t_s - phase_start_s_ > 3.0) {
+        phase_ = TaskPhase::kToPreContact;
+        phase_start_s_ = t_s;
+        break;
+      }
+      command_.head<2>() = back_off_dir_W_ * params_.approach_speed_mps * 2.0;
       break;
     }
     case TaskPhase::kRetreat: {

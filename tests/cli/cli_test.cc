@@ -226,6 +226,21 @@ TEST(Cli, BenchControlReportsRates) {
             j["final_error_mm"]);
 }
 
+// sec. 5.1 executed in MuJoCo: the planned height, and what the box did
+TEST(Cli, SlideAndToppleReportWhatTheBoxDid) {
+  const json slide = Json("slide ice-tea --distance 0.05 --json");
+  EXPECT_EQ(slide["world"], "mujoco");
+  EXPECT_FALSE(slide["toppled"].get<bool>());
+  EXPECT_NEAR(slide["slid_m"].get<double>(), 0.05, 0.003);
+  EXPECT_LT(slide["tilt_max_deg"].get<double>(), 1.0);
+  EXPECT_GT(slide["height_m"].get<double>(), 0.0);
+  EXPECT_GT(slide["force_N"].get<double>(), 0.0);
+  const json topple = Json("topple ice-tea --json");
+  EXPECT_TRUE(topple["toppled"].get<bool>());
+  EXPECT_GT(topple["tilt_max_deg"].get<double>(), topple["tip_angle_deg"].get<double>());
+  EXPECT_GT(topple["height_m"].get<double>(), slide["height_m"].get<double>());
+}
+
 TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
   struct Case {
     std::string args;
@@ -259,6 +274,10 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --mismatch 2 --json", 2, "--mismatch"},
       {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --world bullet --json", 2, "bullet"},
       {"bench control --object ice-tea --trials 0 --json", 1, "--trials"},
+      {"slide ice-tea --distance -1 --json", 1, "distance"},
+      {"slide ice-tea --json", 2, "--distance"},
+      {"topple ice-tea --world exact --json", 1, "needs the 'mujoco' world"},
+      {"topple teapot --json", 1, "unknown object 'teapot'"},
   };
   for (const auto& c : cases) {
     const CliRun r = Oms(c.args);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -122,6 +123,8 @@ class PushController {
   double MaxCurvature(const Eigen::Vector2d& p_OC) const;
   /// The largest angle [rad] between the initial push line and the face normal (push_angle_share of atan μ_eff).
   double MaxPushAngle() const;
+  /// Half-angle of the friction cone the law uses, atan μ_eff = atan((1 − margin) μ_k) [rad].
+  double ConeHalfAngle() const { return std::atan(mu_eff_); }
   /// The initial pushing point with this controller's margins (CalcInitialPushingPoint).
   PushingPoint InitialPushingPoint(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WG) const;
 

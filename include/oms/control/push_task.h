@@ -74,7 +74,9 @@ class PoseTracker {
 };
 
 /// Phases of one push, in order.
-enum class TaskPhase { kWaitForCamera, kToPreContact, kApproach, kPush, kRetreat, kDone };
+/// kBackOff: the contact left the usable part of the face (a poke, slip towards a corner): back off along the face
+/// normal, then go to a new pre-contact point on the same face and approach again.
+enum class TaskPhase { kWaitForCamera, kToPreContact, kApproach, kPush, kBackOff, kRetreat, kDone };
 const char* ToString(TaskPhase phase);
 
 struct PushTaskParams {
@@ -89,6 +91,9 @@ struct PushTaskParams {
   double retreat_m = 0.02;            ///< back off this far after stopping [m]
   double time_limit_s = 60.0;
   int max_reapproaches = 3;
+  /// re-place the finger when the push line through O leans more than this share of atan μ_eff from the normal
+  double replace_push_angle_share = 0.85;
+  int max_replacements = 3;
   /// Where to push: −1 takes the seed's line from the goal through O (CalcInitialPushingPoint); an outline edge
   /// index takes that face with the push line at `push_angle_rad` from its normal (CalcPushingPointOnFace) — what
   /// the planner that tries candidates on the controller's own model chooses.
@@ -143,6 +148,10 @@ class PushTask {
   PushCommand last_;
   unsigned faces_mask_ = 0;
   int reapproaches_ = 0;
+  int replacements_ = 0;
+  int tracker_resets_seen_ = 0;
+  Eigen::Vector2d back_off_from_W_ = Eigen::Vector2d::Zero(), back_off_dir_W_ = Eigen::Vector2d::Zero();
+  void Replace(int edge, double t_s);
 };
 
 }  // namespace oms::control
