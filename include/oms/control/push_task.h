@@ -32,7 +32,7 @@ class PoseTracker {
     double gate_yaw_rad = 0.12;
     int outliers_to_reset = 3;          ///< … unless this many come in a row (the object really moved: re-seed)
     double bias_prior_std_m = 0.005;    ///< prior std of the camera's position bias per axis [m]
-    double bias_touch_std_m = 0.001;    ///< std of one touch measurement of it [m]
+    double bias_touch_std_m = 0.003;    ///< std of one touch measurement of it [m] (includes the estimate's own noise)
     double bias_walk_std_m = 2e-5;      ///< random walk of the bias per touch update [m]
     double face_offset_prior_std_m = 0.01;  ///< prior std of δ (believed half-size error) [m]
   };
