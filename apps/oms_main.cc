@@ -459,7 +459,10 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
   const std::uint64_t s = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
   std::vector<oms::sim::ControlledPushRequest> reqs;
   if (pokes < 0 || pokes > 5) throw std::invalid_argument("--pokes must be in [0, 5]");
-  for (int i = 0; i < trials; ++i) reqs.push_back(BenchTrial(p, kind, s, i, mismatch, pokes));
+  for (int i = 0; i < trials; ++i) {
+    reqs.push_back(BenchTrial(p, kind, s, i, mismatch, pokes));
+    reqs.back().run_declined = true;  // push the declined ones anyway: is declining honest?
+  }
   std::vector<oms::sim::ControlledPushResult> res(reqs.size());
   std::vector<std::string> errors(reqs.size());
   const int n_threads = std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
@@ -476,7 +479,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     });
   }
   for (auto& th : pool) th.join();
-  int success = 0, declined = 0, failed_run = 0, attempted = 0;
+  int success = 0, declined = 0, failed_run = 0, attempted = 0, declined_but_reached = 0;
   std::vector<double> err_mm, err_deg, dur;
   json list = json::array();
   for (std::size_t i = 0; i < reqs.size(); ++i) {
@@ -488,6 +491,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     const auto& r = res[i];
     if (r.declined) {
       ++declined;
+      if (r.reached) ++declined_but_reached;
     } else {
       ++attempted;
       err_mm.push_back(1e3 * r.final_error_m);
@@ -512,6 +516,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"success_rate", success / n},
             {"success_rate_attempted", attempted > 0 ? success / static_cast<double>(attempted) : 0.0},
             {"declined_rate", declined / n},
+            {"declined_forced_success_rate", declined > 0 ? declined_but_reached / static_cast<double>(declined) : 0.0},
             {"errors", failed_run},
             {"final_error_mm", {{"median", Percentile(err_mm, 0.5)}, {"p95", Percentile(err_mm, 0.95)}}},
             {"final_error_deg", {{"median", Percentile(err_deg, 0.5)}, {"p95", Percentile(err_deg, 0.95)}}},

@@ -190,8 +190,8 @@ ControlledPushRequest Nominal(const ControlledPushRequest& q) {
   nominal.world = TruthKind::kEllipsoid;
   nominal.perturbations.clear();
   // the own-model run must do clearly better than the success bounds to leave room for the real world
-  nominal.success_position_m = 0.6 * q.success_position_m;
-  nominal.success_yaw_rad = 0.6 * q.success_yaw_rad;
+  nominal.success_position_m = q.plan_margin * q.success_position_m;
+  nominal.success_yaw_rad = q.plan_margin * q.success_yaw_rad;
   return nominal;
 }
 

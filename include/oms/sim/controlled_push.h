@@ -36,6 +36,8 @@ struct ControlledPushRequest {
   FingerSensorParams finger_sensor;
   CameraParams camera;
   std::vector<Perturbation> perturbations;
+  /// the planner's own-model runs must end within this share of the success bounds (the real world does worse)
+  double plan_margin = 1.0;
   double success_position_m = 0.005;  ///< success: final error within these, one face, within the time limit
   double success_yaw_rad = 2.0 * 0.017453292519943295;
 };
