@@ -190,6 +190,7 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   if (std::abs(gap) > 0.5 * finger_radius_m) return out;  // kNoContact
 
   out.edge = bp.edge;
+  out.p_OC = bp.point;
   const Eigen::Vector2d p_OC = bp.point;
   const Eigen::Vector2d n_in = -bp.normal;
   const double r = std::max(p_OC.norm(), 1e-6);

@@ -263,8 +263,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
       }
       last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, tracker_.face_offset());
       if (last_.status == PushStatus::kPushing && touching_ && replacements_ < params_.max_replacements) {
-        const Eigen::Vector2d p_OC = model_.support_O().NearestBoundaryPoint(X.TransformToChild(p_WF_.head<2>())).point;
-        const Eigen::Vector2d h = -p_OC.normalized();
+        const Eigen::Vector2d h = -last_.p_OC.normalized();  // the contact the law just found
         const double lean = std::acos(std::clamp(h.dot(point_->n_in_O), -1.0, 1.0));
         if (last_.edge == point_->edge &&
             lean > params_.replace_push_angle_share * controller_.ConeHalfAngle()) {

@@ -89,6 +89,7 @@ struct PushCommand {
   double position_error_m = 0.0, yaw_error_rad = 0.0;  ///< of O against the goal
   bool cone_limited = false;   ///< the lateral command was cut by the motion cone
   int edge = -1;               ///< outline edge the finger is on (−1: no contact)
+  Eigen::Vector2d p_OC = Eigen::Vector2d::Zero();  ///< the contact point on that edge, in O [m]
 };
 
 /// The one-shot point-stabilizing pushing law (seed sec. 5.2.2, eq. 5.6–5.8, after Pourboghrat 2002), derived from
