@@ -21,6 +21,13 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(mujoco 2.2 REQUIRED)  # the rigid-body truth of the simulator
+# the robot layer: Orocos KDL chains loaded from URDF (kdl_parser over urdfdom)
+find_package(orocos_kdl REQUIRED)
+find_package(urdfdom REQUIRED)
+# kdl_parser's own CMake config drags in the ROS 2 ament/pluginlib machinery (and a Python package at configure
+# time) for nothing we use: find the plain library and header instead
+find_library(OMS_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+find_path(OMS_KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
 
 # warnings and sanitizers apply to everything this project compiles
 add_library(oms_build_flags INTERFACE)
@@ -48,6 +55,9 @@ target_include_directories(oms PRIVATE ${PROJECT_SOURCE_DIR}/src PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(oms PUBLIC Eigen3::Eigen PRIVATE yaml-cpp mujoco::mujoco $<BUILD_INTERFACE:oms_build_flags>)
+# KDL exports a plain library name, kdl_parser none at all (found above); their headers are in /usr/include
+target_include_directories(oms SYSTEM PRIVATE ${OMS_KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(oms PRIVATE ${OMS_KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
 set_target_properties(oms PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME oms)
 
 # the command-line program
