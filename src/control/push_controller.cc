@@ -118,7 +118,18 @@ double AuxiliaryDirectionRate(double x, double y, double phi, double k, double f
   return k * (x * std::sin(phi) - y * std::cos(phi)) / std::max(x * x + k * k * y * y, floor_sq);
 }
 
+const char* ToString(Guidance guidance) {
+  switch (guidance) {
+    case Guidance::kPlannedPath: return "path";
+    case Guidance::kAuxiliaryDirection: return "auxiliary";
+  }
+  return "?";
+}
+
 void PushControllerParams::Validate() const {
+  Require(std::isfinite(plan_curvature_share) && plan_curvature_share > 0 && plan_curvature_share <= 1,
+          "plan_curvature_share", plan_curvature_share, "in (0, 1]");
+  Require(std::isfinite(lead_in_m) && lead_in_m >= 0, "lead_in_m", lead_in_m, ">= 0");
   Require(std::isfinite(speed_mps) && speed_mps > 0, "speed_mps", speed_mps, "> 0");
   Require(std::isfinite(min_speed_mps) && min_speed_mps > 0 && min_speed_mps <= speed_mps, "min_speed_mps",
           min_speed_mps, "in (0, speed_mps]");
@@ -170,14 +181,159 @@ double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
   return r / k * s_sym;
 }
 
+double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) const {
+  const double r = p_OC.norm();
+  if (!(r > 1e-9)) return 0.0;
+  const Eigen::Vector2d h = -p_OC / r;
+  const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
+  const mechanics::MotionCone cone = model_.sliding().CalcMotionCone(p_OC, -bp.normal, mu_eff_);
+  const LateralInterval s = CalcLateralInterval(cone, h);
+  const double l2 = r / (c2_ + r * r);
+  // ω = −l₂ v_l: a left turn (κ > 0) needs s < 0, a right one s > 0
+  return std::max(0.0, turn > 0 ? -l2 * s.lo : l2 * s.hi);
+}
+
 double PushController::MaxPushAngle() const { return params_.push_angle_share * std::atan(mu_eff_); }
 
 PushingPoint PushController::InitialPushingPoint(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WG) const {
   return CalcInitialPushingPoint(model_.support_O(), X_WO, p_WG, params_.corner_margin_m, MaxPushAngle());
 }
 
+PushPlan PushController::PlanPath(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_OC,
+                                  const geometry::Pose2& X_WG, double finger_radius_m, double curvature_share,
+                                  double lead_in_m) const {
+  PushPlan plan;
+  plan.lead_in_m = lead_in_m >= 0.0 ? lead_in_m : params_.lead_in_m;
+  plan.curvature_share = curvature_share > 0.0 ? std::min(curvature_share, 1.0) : params_.plan_curvature_share;
+  if (!(p_OC.norm() > 1e-6) || !X_WO.vector().allFinite() || !X_WG.vector().allFinite() || !p_OC.allFinite()) {
+    return plan;
+  }
+  // the face the contact is on, and the room towards either end along t = ẑ × n (n inward)
+  const geometry::Polygon& outline = model_.support_O();
+  const geometry::BoundaryPoint bp = outline.NearestBoundaryPoint(p_OC);
+  const Eigen::Vector2d t = Perp(-bp.normal);
+  const Eigen::Vector2d a = outline.vertex(bp.edge), b = outline.vertex(bp.edge + 1);
+  const double room_plus = std::max((a - p_OC).dot(t), (b - p_OC).dot(t)) - params_.corner_margin_m;
+  const double room_minus = std::max((p_OC - a).dot(t), (p_OC - b).dot(t)) - params_.corner_margin_m;
+  // A sticking finger of radius ρ rolls on the face by ρ Δθ along t for a turn Δθ of the object (CCW +); the
+  // object turns Δθ_path / (1 − ρ/r) for a turn Δθ_path of the path (rolling turns h against the rotation)
+  const double gain = 1.0 / std::max(0.2, 1.0 - finger_radius_m / p_OC.norm());
+  const auto rolled = [&](double rotation_rad) {
+    return p_OC + std::clamp(finger_radius_m * rotation_rad, -std::max(room_minus, 0.0), std::max(room_plus, 0.0)) * t;
+  };
+  // where the contact will be at the goal: Δθ from here to the goal is known whatever the path. The path is planned
+  // for that contact's nonholonomic point, so that at the end the point the law steers is the one the object
+  // really turns about (docs/control.md)
+  const Eigen::Vector2d p_OC_end = rolled(geometry::WrapAngle(X_WG.theta() - X_WO.theta()));
+  const double r = p_OC_end.norm();
+  const Eigen::Vector2d h_O = -p_OC_end / r;
+  plan.h_angle_rad = std::atan2(h_O.y(), h_O.x());
+  plan.p_OP0 = (c2_ / r) * h_O;
+  plan.curvature_max = MaxCurvature(p_OC);
+  if (!(std::max(CurvatureCapacity(p_OC, 1), CurvatureCapacity(p_OC, -1)) > 1e-6)) return plan;
+  // from the nonholonomic point of the contact now (the point the law steers) to the goal of the point of the
+  // contact at the end: the law steers the current point, which becomes the end point as the contact rolls
+  const double r_now = p_OC.norm();
+  const Eigen::Vector2d h_now = -p_OC / r_now;
+  PathPose start, goal;
+  start.p = X_WO * ((c2_ / r_now) * h_now);
+  start.psi = X_WO.theta() + std::atan2(h_now.y(), h_now.x());
+  goal.p = X_WG * plan.p_OP0;
+  goal.psi = X_WG.theta() + plan.h_angle_rad;
+  // the scale of the turning radius: the larger of the two one-sided capacities here (an off-centre contact turns
+  // readily one way; whether each arc of the path is within the capacity is checked below)
+  const double kappa = plan.curvature_share * std::max(CurvatureCapacity(p_OC, 1), CurvatureCapacity(p_OC, -1));
+  plan.path = DubinsPath::Shortest(start, goal, 1.0 / kappa, plan.lead_in_m);
+  // each arc against the cone where the contact has rolled to by its end (the capacity in the arc's direction only
+  // shrinks while it turns that way): the largest share of the capacity the plan asks for
+  double cum = 0.0;
+  plan.capacity_share = 0.0;
+  for (int i = 0; i < plan.path.size(); ++i) {
+    const PathSegment& seg = plan.path.segment(i);
+    const double dtheta = seg.turn * seg.length_m / plan.path.radius_m();
+    if (seg.turn != 0) {
+      // the capacity in the arc's direction changes monotonically along it: its ends bound it
+      const double capacity = std::min(CurvatureCapacity(rolled(gain * cum), seg.turn),
+                                       CurvatureCapacity(rolled(gain * (cum + dtheta)), seg.turn));
+      plan.capacity_share = std::max(plan.capacity_share, capacity > 1e-9 ? kappa / capacity : 1e9);
+    }
+    cum += dtheta;
+    plan.turning_rad += std::abs(dtheta);
+    plan.rotation_min_rad = std::min(plan.rotation_min_rad, cum);
+    plan.rotation_max_rad = std::max(plan.rotation_max_rad, cum);
+  }
+  if (finger_radius_m > 0.0) {
+    plan.fits_face = gain * finger_radius_m * plan.rotation_max_rad <= room_plus &&
+                     -gain * finger_radius_m * plan.rotation_min_rad <= room_minus;
+  }
+  // what the choice minimizes: length, turning, and a plan that leaves the feedback less than half the cone
+  plan.cost_m = plan.path.length_m() + 0.02 * plan.turning_rad + (plan.fits_face ? 0.0 : 10.0) +
+                (plan.capacity_share > 0.9 ? 10.0 : std::max(0.0, plan.capacity_share - 0.5));
+  plan.valid = true;
+  return plan;
+}
+
+PushPlan PushController::PlanBestPath(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_OC,
+                                      const geometry::Pose2& X_WG, double finger_radius_m) const {
+  PushPlan best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (double kappa_share : {0.9, 0.7, 0.5, 0.35, 0.25}) {
+    for (double lead : {params_.lead_in_m, 0.5 * params_.lead_in_m}) {
+      PushPlan plan = PlanPath(X_WO, p_OC, X_WG, finger_radius_m, kappa_share, lead);
+      if (!plan.valid) continue;
+      plan.cost_m += 0.5 * (params_.lead_in_m - lead);
+      if (plan.cost_m < best_cost) {
+        best_cost = plan.cost_m;
+        best = plan;
+      }
+    }
+  }
+  return best;
+}
+
+PushingPoint PushController::ChoosePushingPoint(const geometry::Pose2& X_WO, const geometry::Pose2& X_WG,
+                                                double finger_radius_m, PushPlan* plan_out, int only_edge) const {
+  const geometry::Polygon& outline = model_.support_O();
+  PushingPoint best;
+  PushPlan best_plan;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < outline.size(); ++e) {
+    if (only_edge >= 0 && e != only_edge) continue;
+    const Eigen::Vector2d a = outline.vertex(e), b = outline.vertex(e + 1);
+    const double length = (b - a).norm();
+    const Eigen::Vector2d t_edge = (b - a) / length;
+    const Eigen::Vector2d n_in = Perp(t_edge);  // counter-clockwise outline: the interior is on the left
+    // the foot of O on the face, and contacts off it: an off-centre contact turns readily towards one side,
+    // which the path's first arc may need
+    const double u_foot = (-a).dot(t_edge);
+    const double lo = std::min(params_.corner_margin_m, 0.5 * length);
+    const double hi = std::max(length - params_.corner_margin_m, 0.5 * length);
+    for (double offset : {0.0, -0.005, 0.005, -0.01, 0.01, -0.015, 0.015}) {
+      const double u = std::clamp(u_foot + offset, lo, hi);
+      if (offset != 0.0 && std::abs(u - (u_foot + offset)) > 1e-9) continue;  // off the usable face
+      PushingPoint pp;
+      pp.edge = e;
+      pp.n_in_O = n_in;
+      pp.p_OC = a + u * t_edge;
+      pp.corner_shift_m = 0.0;
+      const PushPlan plan = PlanBestPath(X_WO, pp.p_OC, X_WG, finger_radius_m);
+      if (!plan.valid) continue;
+      const double cost = plan.cost_m + 0.1 * std::abs(offset);  // ties: the centred contact
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = pp;
+        best_plan = plan;
+      }
+    }
+  }
+  if (best.edge < 0) best = InitialPushingPoint(X_WO, X_WG.translation());
+  if (plan_out != nullptr) *plan_out = best_plan;
+  return best;
+}
+
 PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WF, double finger_radius_m,
-                                    const geometry::Pose2& X_WG, double face_offset_m) const {
+                                    const geometry::Pose2& X_WG, double face_offset_m, const PushPlan* plan,
+                                    double* path_s) const {
   PushCommand out;
   const geometry::Polygon& outline = model_.support_O();
   // the contact: the outline point nearest the finger centre
@@ -218,14 +374,26 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
     out.status = PushStatus::kReached;
     return out;
   }
-  if (x >= 0.0) {
+  const bool on_path = plan != nullptr && plan->valid && params_.guidance == Guidance::kPlannedPath;
+  // on a plan: where the planned point P₀ is along it (a window around the last projection, so that a path that
+  // passes near itself is not jumped along), and the length still to go
+  double s_path = 0.0, remaining = d;
+  if (on_path) {
+    const double s_prev = path_s != nullptr ? *path_s : 0.0;
+    s_path = plan->path.Project(P_W, s_prev - 0.02, s_prev + 0.05);
+    if (path_s != nullptr) *path_s = s_path;
+    remaining = std::max(d, plan->path.length_m() - s_path);
+  }
+  // the goal line is passed only on the final approach (a planned loop may cross it earlier)
+  if (x >= 0.0 && (!on_path || remaining <= plan->lead_in_m + params_.near_distance_m)) {
     out.status = PushStatus::kPassed;
     return out;
   }
   out.status = PushStatus::kPushing;
 
   // forward speed with the slow-down near the goal (eq. 5.8a, α = d / slow-down distance, floored)
-  const double alpha = std::clamp(d / params_.slow_down_distance_m, params_.min_speed_mps / params_.speed_mps, 1.0);
+  const double alpha =
+      std::clamp(remaining / params_.slow_down_distance_m, params_.min_speed_mps / params_.speed_mps, 1.0);
   const double v_f = params_.speed_mps * alpha;
 
   // the cone at this contact: lateral speeds per unit forward speed it allows, shrunk near a face end on the side
@@ -274,7 +442,33 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   const double g_phi = beta * 2.0 * w_n + (1.0 - beta) * std::max(2.0 * w_n, kappa_max / params_.heading_saturation_rad);
   const double curvature_near = -(beta * w_n * w_n * y + g_phi * std::sin(phi));
   const double w_far = std::clamp((d_A - 0.5 * L) / ((1.0 - 0.5) * L), 0.0, 1.0);
-  const double curvature = w_far * curvature_far + (1.0 - w_far) * curvature_near;
+  double curvature = w_far * curvature_far + (1.0 - w_far) * curvature_near;
+  if (on_path) {
+    // track the plan: the reference pose of the object at s (P₀ on the path with the path's heading), the
+    // current contact's nonholonomic point against where it would be in the reference pose, and the object's yaw
+    // against the reference yaw; feed-forward the path's curvature, feed back both errors critically damped per
+    // metre with what the cone leaves beyond the feed-forward
+    const PathPose ref = plan->path.At(s_path);
+    const double kappa_ref = plan->path.CurvatureAt(s_path);
+    // the nonholonomic point of the current contact (it moves along h) against the path: its offset to the left
+    // of the path and its heading θ + ∠h against the path's
+    const Eigen::Vector2d dP_ref = P_W - ref.p;
+    const double e_y = -std::sin(ref.psi) * dP_ref.x() + std::cos(ref.psi) * dP_ref.y();
+    const double e_psi = geometry::WrapAngle(X_WO.theta() + h_angle - ref.psi);
+    const double kappa_fb = std::max(kappa_max - std::abs(kappa_ref), 0.3 * kappa_max);
+    const double w_p = std::min(3.0 / L, std::sqrt(kappa_fb / params_.path_error_scale_m));
+    // in the last L/2 the lateral term fades out and the heading term stiffens, as in the near law
+    const double curvature_path = kappa_ref - w_p * w_p * e_y - 2.0 * w_p * std::sin(e_psi);
+    // on the last of the lead-in the near law takes over: the approach line of the current contact (the direction
+    // the object translates in without turning), so that position and yaw end at the goal together
+    const double lead = std::max(plan->lead_in_m, L);
+    const double w_path = std::clamp((remaining - 0.5 * lead) / (0.5 * lead), 0.0, 1.0);
+    curvature = w_path * curvature_path + (1.0 - w_path) * curvature_near;
+    out.on_path = true;
+    out.path_s_m = s_path;
+    out.path_lateral_m = e_y;
+    out.path_heading_rad = e_psi;
+  }
 
   // lateral speed from ω = −l₂ v_l (eq. 5.6), then into the cone
   const double s_cmd = -curvature / l2;

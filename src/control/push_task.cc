@@ -8,9 +8,18 @@ namespace oms::control {
 
 // ---- tracker ----
 
+namespace {
+// the camera's calibration error at a point p of W: b(p) = t + φ ẑ × p (small angle), so a frame's pose is
+// corrected by −b(p) and its yaw by −φ
+Eigen::Vector2d CameraBiasAt(const Eigen::Vector4d& state, const Eigen::Vector2d& p_W) {
+  return state.head<2>() + state(2) * Eigen::Vector2d(-p_W.y(), p_W.x());
+}
+}  // namespace
+
 PoseTracker::PoseTracker(const models::BoxModel& model, const Params& params) : model_(model), params_(params) {
   const double b2 = params_.bias_prior_std_m * params_.bias_prior_std_m;
-  cov_ = Eigen::Vector3d(b2, b2, params_.face_offset_prior_std_m * params_.face_offset_prior_std_m).asDiagonal();
+  const double y2 = params_.yaw_bias_prior_std_rad * params_.yaw_bias_prior_std_rad;
+  cov_ = Eigen::Vector4d(b2, b2, y2, params_.face_offset_prior_std_m * params_.face_offset_prior_std_m).asDiagonal();
 }
 
 void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen::Vector2d& v_WF, double radius_m,
@@ -26,14 +35,14 @@ void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen
     // smaller than believed
     const double sd = bp.inside ? -bp.distance : bp.distance;
     const bool on_edge = bp.edge_param > 0.0 && bp.edge_param < 1.0;
-    if (on_edge && std::abs(sd - radius_m - state_.z()) < 0.5 * radius_m + 0.01) {
+    if (on_edge && std::abs(sd - radius_m - state_(3)) < 0.5 * radius_m + 0.01) {
       if (bp.edge != face_edge_) {
         // a new face: its size error is unknown again
         face_edge_ = bp.edge;
-        state_.z() = 0.0;
-        cov_.row(2).setZero();
-        cov_.col(2).setZero();
-        cov_(2, 2) = params_.face_offset_prior_std_m * params_.face_offset_prior_std_m;
+        state_(3) = 0.0;
+        cov_.row(3).setZero();
+        cov_.col(3).setZero();
+        cov_(3, 3) = params_.face_offset_prior_std_m * params_.face_offset_prior_std_m;
       }
       const Eigen::Vector2d n_in = -bp.normal;
       const Eigen::Vector2d v_F_O = X_.RotateToChild(v_WF);
@@ -43,25 +52,31 @@ void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen
         X_ = X_.Integrate(push.V_WO_O, dt);
       }
       // the force sensor says the finger touches: its (proprioceptive, precise) centre is one radius from the real
-      // face, so z = sd − r − δ̂ = (δ − δ̂) − (b − b̂)·n. Kalman update of (b̂, δ̂); the estimate (and its history,
-      // predicted in the same frame) moves by −Δb̂
+      // face, so z = sd − r − δ̂ = (δ − δ̂) − (b(p) − b̂(p))·n with the camera error b(p) = t + φ ẑ × p at the
+      // object's position p. Kalman update of (t̂, φ̂, δ̂); the estimate (and its history, predicted in the same
+      // frame) moves by the change of the correction
       const Eigen::Vector2d n_W = X_.RotateToParent(bp.normal);
-      const Eigen::Vector3d H(-n_W.x(), -n_W.y(), 1.0);
+      const Eigen::Vector2d p_W = X_.translation();
+      const Eigen::Vector4d H(-n_W.x(), -n_W.y(), -n_W.dot(Eigen::Vector2d(-p_W.y(), p_W.x())), 1.0);
       const double walk = params_.bias_walk_std_m * params_.bias_walk_std_m;
-      cov_ += Eigen::Vector3d(walk, walk, walk).asDiagonal().toDenseMatrix();
-      const Eigen::Vector3d PH = cov_ * H;
+      cov_ += Eigen::Vector4d(walk, walk, walk / (0.5 * 0.5), walk).asDiagonal().toDenseMatrix();
+      const Eigen::Vector4d PH = cov_ * H;
       const double S = H.dot(PH) + params_.bias_touch_std_m * params_.bias_touch_std_m;
-      const Eigen::Vector3d K = PH / S;
-      const double z = sd - radius_m - state_.z();
-      const Eigen::Vector3d delta = K * z;
+      const Eigen::Vector4d K = PH / S;
+      const double z = sd - radius_m - state_(3);
+      const Eigen::Vector4d delta = K * z;
+      const Eigen::Vector4d before = state_;
       state_ += delta;
       cov_ -= K * PH.transpose();
       cov_ = 0.5 * (cov_ + cov_.transpose());
-      const Eigen::Vector2d shift = -delta.head<2>();
-      X_ = X_.Translated(shift);
+      const auto shift = [&](const geometry::Pose2& X) {
+        const Eigen::Vector2d dp = CameraBiasAt(before, X.translation()) - CameraBiasAt(state_, X.translation());
+        return geometry::Pose2(X.translation() + dp, X.theta() - delta(2));
+      };
+      X_ = shift(X_);
       for (int i = 0; i < size_; ++i) {
         Entry& e = history_[(head_ - i + kHistory) % kHistory];
-        e.X = e.X.Translated(shift);
+        e.X = shift(e.X);
       }
     }
   }
@@ -73,7 +88,8 @@ void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen
 void PoseTracker::OnCamera(const sim::CameraReading& raw) {
   if (!raw.X_WO.vector().allFinite()) return;
   sim::CameraReading frame = raw;
-  frame.X_WO = raw.X_WO.Translated(-state_.head<2>());
+  frame.X_WO = geometry::Pose2(raw.X_WO.translation() - CameraBiasAt(state_, raw.X_WO.translation()),
+                               raw.X_WO.theta() - state_(2));
   if (!initialized_) {
     initialized_ = true;
     X_ = frame.X_WO;
@@ -144,12 +160,41 @@ int PushTask::faces_touched() const { return std::popcount(faces_mask_); }
 
 void PushTask::Replace(int edge, double t_s) {
   // a new point on the same face (one face per push), with the planned lean of the push line
-  point_ = CalcPushingPointOnFace(model_.support_O(), edge, params_.face_edge == edge ? params_.push_angle_rad : 0.0,
-                                  params_.controller.corner_margin_m);
+  if (params_.controller.guidance == Guidance::kPlannedPath) {
+    point_ = controller_.ChoosePushingPoint(tracker_.estimate(), X_WG_, params_.finger_radius_m, nullptr, edge);
+  } else {
+    point_ = CalcPushingPointOnFace(model_.support_O(), edge, params_.face_edge == edge ? params_.push_angle_rad : 0.0,
+                                    params_.controller.corner_margin_m);
+  }
   phase_ = TaskPhase::kBackOff;
   phase_start_s_ = t_s;
   back_off_from_W_ = p_WF_.head<2>();
   back_off_dir_W_ = -tracker_.estimate().RotateToParent(point_->n_in_O);
+}
+
+void PushTask::Plan(double t_s, bool keep_unless_no_longer) {
+  plan_time_s_ = t_s;
+  if (params_.controller.guidance != Guidance::kPlannedPath) {
+    plan_ = PushPlan{};
+    return;
+  }
+  const geometry::Pose2& X = tracker_.estimate();
+  const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(X.TransformToChild(p_WF_.head<2>()));
+  // a periodic re-plan keeps the plan's share of the cone and lead-in (a tighter path would be shorter, and would
+  // eat the margin the feedback needs); a first plan or one after a disturbance takes the best
+  PushPlan plan = keep_unless_no_longer && plan_.valid
+                      ? controller_.PlanPath(X, bp.point, X_WG_, params_.finger_radius_m, plan_.curvature_share,
+                                             plan_.lead_in_m)
+                      : controller_.PlanBestPath(X, bp.point, X_WG_, params_.finger_radius_m);
+  // a periodic re-plan follows the contact and the estimate; it must not add a detour the old plan did not have
+  // (a loop chosen on noise near the goal): then the old plan is tracked on
+  if (keep_unless_no_longer && plan_.valid && plan.valid &&
+      (plan.path.length_m() > plan_.path.length_m() - path_s_ + kReplanSlack_m || !plan.fits_face ||
+       plan.capacity_share > 0.9)) {
+    return;
+  }
+  plan_ = plan;
+  path_s_ = 0.0;
 }
 
 void PushTask::Finish(const std::string& reason, double t_s) {
@@ -204,10 +249,14 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
   switch (phase_) {
     case TaskPhase::kWaitForCamera:
       if (tracker_.initialized() && have_finger_) {
-        point_ = params_.face_edge >= 0
-                     ? CalcPushingPointOnFace(model_.support_O(), params_.face_edge, params_.push_angle_rad,
-                                              params_.controller.corner_margin_m)
-                     : controller_.InitialPushingPoint(X, X_WG_.translation());
+        if (params_.face_edge >= 0) {
+          point_ = CalcPushingPointOnFace(model_.support_O(), params_.face_edge, params_.push_angle_rad,
+                                          params_.controller.corner_margin_m);
+        } else if (params_.controller.guidance == Guidance::kPlannedPath || params_.choose_point_by_plan) {
+          point_ = controller_.ChoosePushingPoint(X, X_WG_, params_.finger_radius_m);
+        } else {
+          point_ = controller_.InitialPushingPoint(X, X_WG_.translation());
+        }
         phase_ = TaskPhase::kToPreContact;
         phase_start_s_ = t_s;
       }
@@ -230,6 +279,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         phase_ = TaskPhase::kPush;
         phase_start_s_ = t_s;
         last_touch_s_ = t_s;
+        Plan(t_s);  // from where the object is at the touch, with the contact the finger really has
         break;
       }
       // straight along the face normal, holding the line through the contact point
@@ -261,7 +311,18 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         Replace(point_->edge, t_s);
         break;
       }
-      last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, tracker_.face_offset());
+      if (plan_.valid && t_s - plan_time_s_ >= params_.replan_period_s &&
+          plan_.path.length_m() - path_s_ > plan_.lead_in_m + params_.controller.near_distance_m) {
+        Plan(t_s, /*keep_unless_no_longer=*/true);
+      }
+      last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, tracker_.face_offset(), &plan_, &path_s_);
+      if (last_.on_path && replans_ < params_.max_replans &&
+          (std::abs(last_.path_lateral_m) > params_.replan_lateral_m ||
+           std::abs(last_.path_heading_rad) > params_.replan_heading_rad)) {
+        ++replans_;
+        Plan(t_s);
+        last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, tracker_.face_offset(), &plan_, &path_s_);
+      }
       if (last_.status == PushStatus::kPushing && touching_ && replacements_ < params_.max_replacements) {
         const Eigen::Vector2d h = -last_.p_OC.normalized();  // the contact the law just found
         const double lean = std::acos(std::clamp(h.dot(point_->n_in_O), -1.0, 1.0));

@@ -131,7 +131,9 @@ Scenario MakeControlledScenario(const ControlledPushRequest& q) {
   const control::PushingPoint pp =
       q.task.face_edge >= 0 ? control::CalcPushingPointOnFace(believed.support_O(), q.task.face_edge,
                                                               q.task.push_angle_rad, q.task.controller.corner_margin_m)
-                            : controller.InitialPushingPoint(q.start, q.goal.translation());
+                            : (q.task.controller.guidance == control::Guidance::kPlannedPath || q.task.choose_point_by_plan
+                                   ? controller.ChoosePushingPoint(q.start, q.goal, q.task.finger_radius_m)
+                                   : controller.InitialPushingPoint(q.start, q.goal.translation()));
   const Eigen::Vector2d behind_O =
       pp.p_OC - pp.n_in_O * (q.task.finger_radius_m + q.task.standoff_m + kFingerStartBehind_m);
   s.finger_start_W = q.start * behind_O;
@@ -145,6 +147,15 @@ namespace {
 std::vector<control::PushTaskParams> Candidates(const ControlledPushRequest& q) {
   std::vector<control::PushTaskParams> out{q.task};
   if (!q.plan_candidates) return out;
+  {
+    // the other guidance on the request's own choice of face and contact (the planned path does better on some
+    // goals, the auxiliary direction on others: the own-model runs decide)
+    control::PushTaskParams t = q.task;
+    t.controller.guidance = q.task.controller.guidance == control::Guidance::kPlannedPath
+                                ? control::Guidance::kAuxiliaryDirection
+                                : control::Guidance::kPlannedPath;
+    out.push_back(t);
+  }
   const models::BoxModel believed(q.believed);
   const control::PushController controller(believed, q.task.controller);
   const geometry::Polygon& outline = believed.support_O();

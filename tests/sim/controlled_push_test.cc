@@ -69,10 +69,16 @@ TEST(ControlledPush, ReachesTheThesisGoalInTheExactWorldWithNoise) {
   EXPECT_LT(r.final_error_rad, 2.0 * kDeg);
 }
 
-// a pure rotation in place cannot be done in one forward push: declined, with a reason; forced, it really fails
+// a pure rotation in place: with ideal sensors a tight planned loop does it (the own model and the world agree);
+// with the default sensors the planner's noisy run fails it, so it is declined, with a reason, and forced, it
+// really fails
 TEST(ControlledPush, DeclinesAPureRotationHonestly) {
   ControlledPushRequest q = Request("ice-tea", Pose2(0.8, -0.2, 0.0), Pose2(0.8, -0.2, 30.0 * kDeg), TruthKind::kEllipsoid);
   q.sensor_noise = false;
+  const ControlledPushResult ideal = RunControlledPush(q);
+  EXPECT_FALSE(ideal.declined) << ideal.feasibility.reason;
+  EXPECT_TRUE(ideal.reached) << ideal.final_error_m << " m " << ideal.final_error_rad / kDeg << " deg";
+  q.sensor_noise = true;
   const ControlledPushResult declined = RunControlledPush(q);
   ASSERT_TRUE(declined.declined);
   EXPECT_FALSE(declined.reached);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "oms/control/dubins_path.h"
 #include "oms/geometry/pose2.h"
 #include "oms/models/box_model.h"
 
@@ -47,9 +48,26 @@ double AuxiliaryDirection(double x, double y, double k);
 /// denominator floored at `floor_sq` [m²] (near the goal).
 double AuxiliaryDirectionRate(double x, double y, double phi, double k, double floor_sq = 0.0);
 
+/// How the law steers the nonholonomic point towards its goal far from it.
+enum class Guidance {
+  /// along a planned shortest path of bounded curvature (Dubins) that ends on the goal's approach line; the law
+  /// tracks it (docs/control.md, "The planned path"). Falls back to kAuxiliaryDirection without a plan.
+  kPlannedPath,
+  /// the seed's auxiliary direction φ_a = k η (eq. 5.7e), no plan
+  kAuxiliaryDirection,
+};
+const char* ToString(Guidance guidance);
+
 /// Design parameters of the point-stabilizing law (docs/control.md). Every gain that depends on the object is
 /// derived from the model (c² = m_max²/f_max², the contact's r, the finger friction), not set per object.
 struct PushControllerParams {
+  Guidance guidance = Guidance::kAuxiliaryDirection;
+  /// the default share of the contact's largest curvature the planned path turns with (the rest is for feedback);
+  /// PlanBestPath also tries others
+  double plan_curvature_share = 0.5;
+  double lead_in_m = 0.06;            ///< the planned path ends with this much straight approach line [m]
+  /// a lateral offset from the path this large asks for the whole feedback curvature (ω_n² e = κ_fb) [m]
+  double path_error_scale_m = 0.002;
   double speed_mps = 0.04;            ///< forward speed far from the goal, v_ref [m/s]
   double min_speed_mps = 0.006;       ///< forward speed at the goal (slow-down floor) [m/s]
   double slow_down_distance_m = 0.05; ///< below this distance to the goal the speed falls linearly [m]
@@ -90,6 +108,34 @@ struct PushCommand {
   bool cone_limited = false;   ///< the lateral command was cut by the motion cone
   int edge = -1;               ///< outline edge the finger is on (−1: no contact)
   Eigen::Vector2d p_OC = Eigen::Vector2d::Zero();  ///< the contact point on that edge, in O [m]
+  bool on_path = false;        ///< the planned path steered (Guidance::kPlannedPath with a plan)
+  double path_s_m = 0.0;       ///< arc length of the nonholonomic point's projection on the path [m]
+  double path_lateral_m = 0.0;  ///< the nonholonomic point's offset left of the path [m]
+  double path_heading_rad = 0.0;  ///< its heading θ + ∠h minus the path's at that arc length [rad]
+};
+
+/// The path planned for one push: a shortest forward path of bounded curvature (Dubins) from the pose of the
+/// nonholonomic point of the contact now (position O + (c²/r) h, heading θ + ∠h) to the goal pose of the point P₀
+/// of the contact at the goal — the finger rolls on the face by ρ Δθ, and Δθ to the goal is known.
+struct PushPlan {
+  bool valid = false;
+  DubinsPath path;                                  ///< the path in W
+  Eigen::Vector2d p_OP0 = Eigen::Vector2d::Zero();  ///< P₀ = O + (c²/r) h of the contact at the goal, in O [m]
+  double h_angle_rad = 0.0;                         ///< ∠h of the contact at the goal, in O [rad]
+  double curvature_max = 0.0;                       ///< κ_max of the contact now [rad/m]
+  /// the largest share of the cone's capacity (in the arc's turn direction, where the contact has rolled to by the
+  /// arc's end) an arc of the path asks for
+  double capacity_share = 0.0;
+  /// the object's rotation along the path: total |Δθ| and the range of the running sum (CCW +) [rad]
+  double turning_rad = 0.0, rotation_min_rad = 0.0, rotation_max_rad = 0.0;
+  /// the finger rolls on the face by ρ Δθ along t = ẑ × n: does the contact stay `corner_margin_m` off the face
+  /// ends all along (checked when PlanPath has the finger radius)
+  bool fits_face = true;
+  double curvature_share = 0.0;  ///< 1/R as a share of the larger one-sided capacity of the contact now
+  double lead_in_m = 0.0;        ///< the straight approach the path ends with [m]
+  /// what the choice minimizes: length + 0.02 m/rad × turning + the capacity share beyond ½ (+10 m if the
+  /// contact rolls off the face or an arc needs more than 0.9 of the capacity)
+  double cost_m = 0.0;
 };
 
 /// The one-shot point-stabilizing pushing law (seed sec. 5.2.2, eq. 5.6–5.8, after Pourboghrat 2002), derived from
@@ -105,6 +151,8 @@ struct PushCommand {
 ///   ω_near = −v_f (ω_n² y + 2 ω_n sin φ)                (the goal's approach line, critically damped per metre)
 ///   v_l = −ω/l₂, then projected into the motion cone of the contact with μ (1 − margin).
 /// κ_max = (1 − margin) μ r / c² is the largest curvature the cone allows; all gains scale with it.
+/// With Guidance::kPlannedPath and a PushPlan, ω_far tracks the plan instead (feed-forward of its curvature plus
+/// lateral and heading feedback, critically damped per metre); the near law is the same.
 class PushController {
  public:
   /// @param model the controller's belief about the object (its parameters may be wrong).
@@ -117,11 +165,32 @@ class PushController {
   /// radius `finger_radius_m`, and the goal pose X_WG of the object. `face_offset_m` (δ̂, PoseTracker) says how far
   /// the real face lies outside the believed one; the finger touches when its centre is r + δ̂ off the believed
   /// face (±r/2). Allocation-free.
+  /// With a valid `plan` (and Guidance::kPlannedPath) the law tracks the plan: `path_s` carries the arc length
+  /// of the last projection from step to step (start it at 0).
   PushCommand Compute(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WF, double finger_radius_m,
-                      const geometry::Pose2& X_WG, double face_offset_m = 0.0) const;
+                      const geometry::Pose2& X_WG, double face_offset_m = 0.0, const PushPlan* plan = nullptr,
+                      double* path_s = nullptr) const;
+
+  /// The plan for a push from X_WO with the contact at p_OC (on the believed outline, O) to the goal X_WG, with the
+  /// finger radius ρ the contact rolls with: turning radius 1/(share × the larger one-sided capacity at p_OC),
+  /// each arc checked against the capacity where the contact has rolled to (PushPlan::capacity_share), and whether
+  /// the contact stays on the face (PushPlan::fits_face). `curvature_share` ∈ (0, 1] overrides
+  /// plan_curvature_share when > 0, `lead_in_m` ≥ 0 overrides lead_in_m. Invalid for a contact at O.
+  PushPlan PlanPath(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_OC, const geometry::Pose2& X_WG,
+                    double finger_radius_m = 0.0, double curvature_share = 0.0, double lead_in_m = -1.0) const;
+  /// The least costly of the plans from this contact with curvature shares 0.9, 0.7, 0.5, 0.35 and 0.25 and the
+  /// whole and half lead-in (a lead-in given up costs 0.5 m per metre).
+  PushPlan PlanBestPath(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_OC, const geometry::Pose2& X_WG,
+                        double finger_radius_m) const;
+  /// The pushing point whose plan costs least (PushPlan::cost_m): on every face (or only `only_edge`), at the foot
+  /// of O and 5, 10, 15 mm to either side (within the corner margin); its plan in `plan` if given.
+  PushingPoint ChoosePushingPoint(const geometry::Pose2& X_WO, const geometry::Pose2& X_WG, double finger_radius_m,
+                                  PushPlan* plan = nullptr, int only_edge = -1) const;
 
   /// The largest curvature [rad/m] of P's path the finger cone allows with the contact at p_OC.
   double MaxCurvature(const Eigen::Vector2d& p_OC) const;
+  /// The largest curvature [rad/m] the cone allows turning left (turn > 0) or right (turn < 0) at p_OC.
+  double CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) const;
   /// The largest angle [rad] between the initial push line and the face normal (push_angle_share of atan μ_eff).
   double MaxPushAngle() const;
   /// Half-angle of the friction cone the law uses, atan μ_eff = atan((1 − margin) μ_k) [rad].

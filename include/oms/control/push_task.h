@@ -18,11 +18,13 @@ namespace oms::control {
 /// by each camera frame at the time the frame describes (its stamp; the frame arrives `latency` later). A fixed-gain
 /// complementary filter with an outlier gate; the Kalman filter of the prediction issue can replace it.
 ///
-/// The camera's constant calibration offset is estimated by touch: while the force sensor says the finger touches,
-/// the finger centre (proprioception, in W) lies one radius off the face, so the estimate's gap g measures the
-/// camera's position bias b along the face normal n, and how far the real face lies outside the believed one (δ, a
-/// size error): g = δ − δ̂ − (b − b̂)·n. A 3-state Kalman filter on (b, δ) takes these as the object turns (n sweeps
-/// in W while δ stays with the face), subtracts b̂ from every frame and hands δ̂ to the law (docs/control.md).
+/// The camera's calibration error — a rigid transform of its frame, so a frame reads p + t + φ ẑ × p and θ + φ —
+/// is estimated by touch: while the force sensor says the finger touches, the finger centre (proprioception, in W)
+/// lies one radius off the face, so the estimate's gap g measures the error along the face normal n at the
+/// object's position p, and how far the real face lies outside the believed one (δ, a size error):
+/// g = δ − δ̂ − (b(p) − b̂(p))·n. A 4-state Kalman filter on (t, φ, δ) takes these as the object moves and turns
+/// (n and p sweep in W while δ stays with the face), corrects every frame by −b̂(p), −φ̂ and hands δ̂ to the law
+/// (docs/control.md).
 class PoseTracker {
  public:
   struct Params {
@@ -32,6 +34,7 @@ class PoseTracker {
     double gate_yaw_rad = 0.12;
     int outliers_to_reset = 3;          ///< … unless this many come in a row (the object really moved: re-seed)
     double bias_prior_std_m = 0.005;    ///< prior std of the camera's position bias per axis [m]
+    double yaw_bias_prior_std_rad = 0.5 * 0.017453292519943295;  ///< prior std of its rotation error [rad]
     double bias_touch_std_m = 0.003;    ///< std of one touch measurement of it [m] (includes the estimate's own noise)
     double bias_walk_std_m = 2e-5;      ///< random walk of the bias per touch update [m]
     double face_offset_prior_std_m = 0.01;  ///< prior std of δ (believed half-size error) [m]
@@ -43,10 +46,12 @@ class PoseTracker {
   const geometry::Pose2& estimate() const { return X_; }
   double time() const { return t_; }
   int outliers_rejected() const { return rejected_; }
-  /// Estimated camera position bias b̂ (camera minus truth) [m, W].
+  /// Estimated camera calibration error: translation t̂ [m, W] and rotation φ̂ [rad] of the camera's frame (a
+  /// frame's position p reads p + t + φ ẑ × p, its yaw θ + φ).
   Eigen::Vector2d camera_bias() const { return state_.head<2>(); }
+  double camera_yaw_bias_rad() const { return state_(2); }
   /// Estimated offset δ̂ of the touched face: the real face lies this far outside the believed one [m].
-  double face_offset() const { return state_.z(); }
+  double face_offset() const { return state_(3); }
   int resets() const { return resets_; }
 
   /// Moves the estimate to time t_s with the finger (centre p_WF, velocity v_WF, radius) pushing if `touching`.
@@ -68,8 +73,8 @@ class PoseTracker {
   std::array<Entry, kHistory> history_{};
   int head_ = 0, size_ = 0;
   int consecutive_outliers_ = 0, rejected_ = 0, resets_ = 0;
-  Eigen::Vector3d state_ = Eigen::Vector3d::Zero();  // (b̂_x, b̂_y, δ̂)
-  Eigen::Matrix3d cov_ = Eigen::Matrix3d::Zero();
+  Eigen::Vector4d state_ = Eigen::Vector4d::Zero();  // (t̂_x, t̂_y, φ̂, δ̂)
+  Eigen::Matrix4d cov_ = Eigen::Matrix4d::Zero();
   int face_edge_ = -1;  // the face δ̂ belongs to
 };
 
@@ -94,10 +99,20 @@ struct PushTaskParams {
   /// re-place the finger when the push line through O leans more than this share of atan μ_eff from the normal
   double replace_push_angle_share = 0.85;
   int max_replacements = 3;
+  /// Guidance::kPlannedPath: plan again when the tracking errors exceed these (a poke the tracker rode through)
+  double replan_lateral_m = 0.015;
+  double replan_heading_rad = 0.25;
+  int max_replans = 5;
+  /// … and every this often while the path's end is still ahead of the lead-in [s]: from the current estimate and
+  /// contact (the contact rolls on the finger and its estimate improves as the camera bias is learnt by touch)
+  double replan_period_s = 0.25;
   /// Where to push: −1 takes the seed's line from the goal through O (CalcInitialPushingPoint); an outline edge
   /// index takes that face with the push line at `push_angle_rad` from its normal (CalcPushingPointOnFace) — what
   /// the planner that tries candidates on the controller's own model chooses.
   int face_edge = -1;
+  /// with face_edge −1: choose the face and the contact by the cost of their planned paths
+  /// (PushController::ChoosePushingPoint) also when the law does not track the plan (Guidance::kAuxiliaryDirection)
+  bool choose_point_by_plan = true;
   double push_angle_rad = 0.0;
 };
 
@@ -120,6 +135,9 @@ class PushTask {
   const PoseTracker& tracker() const { return tracker_; }
   const PushCommand& last_command() const { return last_; }
   const std::optional<PushingPoint>& pushing_point() const { return point_; }
+  /// The planned path of the current push (Guidance::kPlannedPath; invalid before the touch).
+  const PushPlan& plan() const { return plan_; }
+  int replans() const { return replans_; }
   /// Distinct faces (outline edges) the finger pushed on.
   int faces_touched() const;
   double push_time_s() const { return push_time_s_; }
@@ -152,6 +170,12 @@ class PushTask {
   int tracker_resets_seen_ = 0;
   Eigen::Vector2d back_off_from_W_ = Eigen::Vector2d::Zero(), back_off_dir_W_ = Eigen::Vector2d::Zero();
   void Replace(int edge, double t_s);
+  void Plan(double t_s, bool keep_unless_no_longer = false);
+  static constexpr double kReplanSlack_m = 0.01;
+  PushPlan plan_;
+  double path_s_ = 0.0;
+  double plan_time_s_ = 0.0;
+  int replans_ = 0;
 };
 
 }  // namespace oms::control
