@@ -23,6 +23,7 @@
 #include "oms/models/box_model.h"
 #include "oms/models/object_catalog.h"
 #include "oms/models/quasi_static_push.h"
+#include "oms/robot/reach.h"
 #include "oms/sim/controlled_push.h"
 #include "oms/sim/jsonl_log.h"
 #include "oms/sim/random.h"
@@ -340,6 +341,57 @@ json BenchTruths() {
 
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
+
+// exactly n finite comma-separated numbers, e.g. "X,Y,Z"
+std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const char* flag, const char* form) {
+  std::vector<double> v;
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t end = text.find(',', pos);
+    const std::string part = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    std::size_t used = 0;
+    double x = 0.0;
+    try {
+      x = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size() || !std::isfinite(x)) break;
+    v.push_back(x);
+    if (end == std::string::npos) {
+      if (v.size() == n) return v;
+      break;
+    }
+    pos = end + 1;
+  }
+  throw std::invalid_argument(std::string(flag) + ": expected " + form + ", got '" + text + "'");
+}
+
+// `oms reach`: the arm brings its fingertip to a point in W, finger down, around spherical obstacles
+json Reach(const std::string& target, const std::vector<std::string>& obstacles, const std::string& urdf) {
+  oms::robot::ReachRequest q;
+  const std::vector<double> p = ParseNumbers(target, 3, "reach", "X,Y,Z in metres");
+  q.p_WT_goal = Eigen::Vector3d(p[0], p[1], p[2]);
+  for (const std::string& o : obstacles) {
+    const std::vector<double> v = ParseNumbers(o, 4, "--obstacle", "X,Y,Z,R in metres");
+    if (!(v[3] > 0.0)) throw std::invalid_argument("--obstacle: the radius must be > 0, got '" + o + "'");
+    q.obstacles.push_back(oms::robot::ReachObstacle{Eigen::Vector3d(v[0], v[1], v[2]), v[3]});
+  }
+  q.urdf_path = urdf;
+  const oms::robot::ReachResult r = oms::robot::RunReach(q);
+  const auto finite_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  return {{"reached", r.reached},
+          {"status", oms::robot::ToString(r.status)},
+          {"message", std::string(r.message)},
+          {"target_m", {p[0], p[1], p[2]}},
+          {"final_m", {r.p_WT_final.x(), r.p_WT_final.y(), r.p_WT_final.z()}},
+          {"position_error_mm", r.position_error_mm},
+          {"orientation_error_deg", r.orientation_error_deg},
+          {"min_obstacle_clearance_m", finite_or_null(r.min_obstacle_clearance_m)},
+          {"min_safety_clearance_m", finite_or_null(r.min_safety_clearance_m)},
+          {"min_joint_limit_margin_deg", r.min_joint_limit_margin_deg},
+          {"duration_s", r.duration_s}};
+}
 
 // "X,Y,YAW" with X, Y in metres and YAW in degrees
 oms::geometry::Pose2 ParsePose(const std::string& text, const char* flag) {
@@ -670,6 +722,14 @@ int main(int argc, char** argv) {
     c->add_flag("--json", as_json, "print one JSON object");
   }
 
+  std::string reach_target, reach_urdf;
+  std::vector<std::string> reach_obstacles;
+  auto* reach = app.add_subcommand("reach", "the arm (VFclik + damped least squares) brings the fingertip to a point, finger down");
+  reach->add_option("TARGET", reach_target, "X,Y,Z of the fingertip in W [m]")->required();
+  reach->add_option("--obstacle", reach_obstacles, "X,Y,Z,R of a spherical obstacle [m] (repeatable)");
+  reach->add_option("--urdf", reach_urdf, "the arm's URDF (default: $OMS_ROBOT_URDF or the repository's KUKA LWR 4)");
+  reach->add_flag("--json", as_json, "print one JSON object");
+
   auto* demo = app.add_subcommand("demo", "the main job: the box model on the built-in catalog");
   demo->add_flag("--json", as_json, "print one JSON object");
 
@@ -700,6 +760,8 @@ int main(int argc, char** argv) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
     } else if (*topple_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kTopple, 0.0, ts_world, ts_seed, ts_log);
+    } else if (*reach) {
+      out = Reach(reach_target, reach_obstacles, reach_urdf);
     } else if (*simulate) {
       out = Simulate(scenario_path, world, seed, log_path);
     } else {

@@ -241,6 +241,22 @@ TEST(Cli, SlideAndToppleReportWhatTheBoxDid) {
   EXPECT_GT(topple["height_m"].get<double>(), slide["height_m"].get<double>());
 }
 
+// the arm reaches a point above the table finger down, around an obstacle near the straight line from home
+TEST(Cli, ReachReportsTheContractFields) {
+  const json free = Json("reach 0.6,-0.4,0.9 --json");
+  EXPECT_TRUE(free["reached"].get<bool>());
+  EXPECT_LE(free["position_error_mm"].get<double>(), 1.0);
+  EXPECT_LE(free["orientation_error_deg"].get<double>(), 1.0);
+  EXPECT_TRUE(free["min_obstacle_clearance_m"].is_null());
+  EXPECT_GT(free["min_joint_limit_margin_deg"].get<double>(), 0.0);
+  const json around = Json("reach 0.6,-0.4,0.9 --obstacle 0.68,-0.3,0.95,0.03 --json");
+  EXPECT_TRUE(around["reached"].get<bool>());
+  EXPECT_GT(around["min_obstacle_clearance_m"].get<double>(), 0.03);  // outside the 3 cm safety margin
+  const json far = Json("reach 3,0,1 --json");
+  EXPECT_FALSE(far["reached"].get<bool>());
+  EXPECT_EQ(far["status"], "out_of_reach");
+}
+
 TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
   struct Case {
     std::string args;
@@ -278,6 +294,11 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"slide ice-tea --json", 2, "--distance"},
       {"topple ice-tea --world exact --json", 1, "needs the 'mujoco' world"},
       {"topple teapot --json", 1, "unknown object 'teapot'"},
+      {"reach 0.75,-0.2 --json", 1, "reach: expected X,Y,Z"},
+      {"reach 0.75,-0.2,nan --json", 1, "reach: expected X,Y,Z"},
+      {"reach 0.75,-0.2,0.9 --obstacle 1,1,1 --json", 1, "--obstacle: expected X,Y,Z,R"},
+      {"reach 0.75,-0.2,0.9 --obstacle 1,1,1,0 --json", 1, "radius must be > 0"},
+      {"reach 0.75,-0.2,0.9 --urdf /nonexistent.urdf --json", 1, "/nonexistent.urdf"},
   };
   for (const auto& c : cases) {
     const CliRun r = Oms(c.args);
