@@ -20,6 +20,9 @@ void CheckRequest(const ReachRequest& r) {
   if (!r.p_WT_goal.allFinite()) {
     msg << "reach: goal must be finite, got (" << r.p_WT_goal.x() << ", " << r.p_WT_goal.y() << ", "
         << r.p_WT_goal.z() << ")";
+  } else if (r.R_WG && (!r.R_WG->allFinite() || !(*r.R_WG * r.R_WG->transpose()).isIdentity(1e-9) ||
+                         !(r.R_WG->determinant() > 0.0))) {
+    msg << "reach: the goal orientation must be a rotation matrix";
   } else if (!(r.dt_s > 0.0) || !std::isfinite(r.dt_s)) {
     msg << "reach: dt must be > 0, got " << r.dt_s;
   } else if (!(r.time_limit_s > 0.0) || !std::isfinite(r.time_limit_s)) {
@@ -77,7 +80,7 @@ ReachResult RunReach(const ReachRequest& request) {
 ReachResult RunReachFrom(const ReachRequest& request, const KinematicChain& arm, const Eigen::VectorXd& q_start) {
   CheckRequest(request);
   ReachResult result;
-  const Eigen::Matrix3d R_WG = FingerDownOrientation();
+  const Eigen::Matrix3d R_WG = request.R_WG ? *request.R_WG : FingerDownOrientation();
 
   // out of reach: farther from the shoulder than the stretched arm
   const Eigen::Vector3d p_WS = arm.X_WR() * Eigen::Vector3d(0, 0, kShoulderHeightM);

@@ -21,7 +21,7 @@ SimulatedTorqueSensors::SimulatedTorqueSensors(const TorqueSensorParams& params,
 
 Eigen::Vector3d SimulatedTorqueSensors::Read(const Eigen::Vector3d& tau_Nm) {
   Eigen::Vector3d r = params_.gain.cwiseProduct(tau_Nm) + params_.offset_Nm;
-  for (int i = 0; i < 3; ++i) r(i) += params_.noise_std_Nm * noise_(rng_);
+  for (int i = 0; i < 3; ++i) r(i) += rng_.Normal(0.0, params_.noise_std_Nm);
   return r;
 }
 

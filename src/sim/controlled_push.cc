@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -20,6 +21,8 @@ namespace {
 constexpr std::uint64_t kMismatchStream = 0x6d69736d61746368ULL;  // "mismatch"
 // the finger starts this far behind the pre-contact point [m]
 constexpr double kFingerStartBehind_m = 0.05;
+// stream of the arm's torque sensors
+constexpr std::uint64_t kArmStream = 0x61726dULL;  // "arm"
 
 void MakeIdeal(Scenario& s) {
   s.force_sensor.noise_std_N = 0.0;
@@ -34,6 +37,41 @@ void MakeIdeal(Scenario& s) {
   s.camera.drop_probability = 0.0;
   s.camera.outlier_probability = 0.0;
 }
+
+// the arm's extremes over a run
+struct ArmStats {
+  double max_joint_speed = 0.0;
+  double min_margin = std::numeric_limits<double>::infinity();
+  double max_orientation_error = 0.0;
+  double max_tilt = 0.0;
+  double max_shortfall = 0.0;
+  double force_error_sq = 0.0;
+  std::int64_t force_samples = 0;
+
+  void Observe(const robot::ArmFinger& arm, const Eigen::Vector3d& v_cmd, const Eigen::Vector3d& v_arm) {
+    max_joint_speed = std::max(max_joint_speed, arm.last_qdot().cwiseAbs().maxCoeff());
+    min_margin = std::min(min_margin, arm.CalcJointLimitMargin());
+    max_orientation_error = std::max(max_orientation_error, arm.CalcOrientationError());
+    max_tilt = std::max(max_tilt, arm.CalcTilt());
+    max_shortfall = std::max(max_shortfall, (v_cmd - v_arm).norm());
+  }
+  void ObserveForce(const Eigen::Vector3d& error) {
+    force_error_sq += error.squaredNorm();
+    ++force_samples;
+  }
+  void Report(const robot::ArmFinger& arm, ControlledPushResult& out) const {
+    constexpr double kDeg = 57.29577951308232;
+    out.arm_used = true;
+    out.arm_tilt_deg = arm.tilt_rad() * kDeg;
+    out.max_tilt_deg = max_tilt * kDeg;
+    out.max_joint_speed_rad_s = max_joint_speed;
+    out.min_joint_limit_margin_deg = min_margin * kDeg;
+    out.max_orientation_error_deg = max_orientation_error * kDeg;
+    out.max_tip_speed_shortfall_mps = max_shortfall;
+    out.force_rms_error_N =
+        force_samples > 0 ? std::sqrt(force_error_sq / static_cast<double>(force_samples)) : 0.0;
+  }
+};
 
 bool Success(const ControlledPushRequest& q, const ControlledPushResult& r) {
   return r.final_error_m <= q.success_position_m && r.final_error_rad <= q.success_yaw_rad && r.faces_touched == 1 &&
@@ -51,11 +89,35 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   World world(s);
   world.SetLog(log);
   ControlledPushResult out;
+  // through the arm: its tip at the world finger's start, the table top at z = kArmTableHeight_m in the arm's W
+  std::optional<robot::ArmFinger> arm;
+  ArmStats arm_stats;
+  if (q.arm) {
+    robot::ArmFingerOptions options = q.arm_options;
+    options.seed = StreamSeed(q.seed, kArmStream);
+    if (!q.sensor_noise) options.torque_noise_std_Nm = 0.0;
+    arm.emplace(Eigen::Vector3d(s.finger_start_W.x(), s.finger_start_W.y(), kArmTableHeight_m + s.finger_height_m),
+                options);
+    arm_stats.Observe(*arm, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  }
+  const auto step_world = [&](const Eigen::Vector3d& v_cmd) -> Readings {
+    if (!arm) return world.Step(v_cmd);
+    const Eigen::Vector3d v_arm = arm->Step(v_cmd, s.dt_s);
+    arm_stats.Observe(*arm, v_cmd, v_arm);
+    Readings r = world.Step(v_arm);
+    if (r.force) {
+      // the task sees the torque sensors' estimate of the contact force, at the world sensor's stamp
+      const Eigen::Vector3d& f_true = world.truth().f_W;
+      r.force->f_W = arm->EstimateForce(f_true);
+      if (world.truth().in_contact) arm_stats.ObserveForce(r.force->f_W - f_true);
+    }
+    return r;
+  };
   std::int64_t push_steps = 0, slip_steps = 0;
   Readings readings;
   while (!task.done() && !world.done()) {
     const Eigen::Vector3d v_cmd = task.Update(world.time(), readings.force, readings.finger, readings.camera);
-    readings = world.Step(v_cmd);
+    readings = step_world(v_cmd);
     if (task.phase() == control::TaskPhase::kPush && world.truth().in_contact) {
       ++push_steps;
       const auto mode = world.truth().mode;
@@ -65,7 +127,7 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     }
   }
   // let the truth come to rest with the finger still (MuJoCo: inertia) before reading the final pose
-  for (int i = 0; i < 200 && !world.done(); ++i) world.Step(Eigen::Vector3d::Zero());
+  for (int i = 0; i < 200 && !world.done(); ++i) step_world(Eigen::Vector3d::Zero());
   out.end_reason = task.done() ? task.end_reason() : "time_limit";
   out.final_pose = world.truth().X_WO;
   out.final_error_m = (out.final_pose.translation() - q.goal.translation()).norm();
@@ -76,6 +138,7 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   out.push_time_s = task.push_time_s();
   out.camera_outliers_rejected = task.tracker().outliers_rejected();
   out.reached = Success(q, out);
+  if (arm) arm_stats.Report(*arm, out);
   return out;
 }
 
@@ -200,6 +263,7 @@ ControlledPushRequest Nominal(const ControlledPushRequest& q) {
   nominal.truth = q.believed;
   nominal.world = TruthKind::kEllipsoid;
   nominal.perturbations.clear();
+  nominal.arm = false;  // the planner's own model has a free finger
   // the own-model run must do clearly better than the success bounds to leave room for the real world
   nominal.success_position_m = q.plan_margin * q.success_position_m;
   nominal.success_yaw_rad = q.plan_margin * q.success_yaw_rad;

@@ -9,15 +9,7 @@
 
 #include "oms/robot/reach.h"
 
-// count heap allocations to check the hot loop allocates nothing
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.h"  // replaces operator new: count heap allocations
 
 namespace oms::robot {
 namespace {
@@ -40,9 +32,9 @@ TEST(VfClikTest, CycleAllocatesNothing) {
   VfClik clik = MakeClik(Eigen::Vector3d(0.65, -0.4, 0.95));
   Eigen::VectorXd q = HomeJointAngles();
   clik.Step(q, 0.002);
-  const long before = g_allocations.load();
+  const long before = oms::testing::AllocationCount();
   for (int k = 0; k < 200; ++k) q += clik.Step(q, 0.002) * 0.002;
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(oms::testing::AllocationCount() - before, 0);
 }
 
 TEST(VfClikTest, CommandedTwistIsRealizedAwayFromSingularities) {

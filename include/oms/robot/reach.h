@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,6 +28,7 @@ struct ReachRequest {
   double position_tolerance_m = 1e-3;  ///< reached: position error ≤ this …
   double orientation_tolerance_rad = M_PI / 180.0;  ///< … and orientation error ≤ this
   std::string urdf_path;               ///< empty: DefaultRobotUrdfPath()
+  std::optional<Eigen::Matrix3d> R_WG;  ///< goal orientation of the tool; empty: FingerDownOrientation()
 };
 
 /// Outcome of RunReach.

@@ -1,12 +1,12 @@
 #pragma once
 
 #include <array>
-#include <random>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "oms/robot/finger_kinematics.h"
+#include "oms/sim/random.h"
 
 namespace oms::robot {
 
@@ -28,8 +28,7 @@ class SimulatedTorqueSensors {
 
  private:
   TorqueSensorParams params_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> noise_{0.0, 1.0};
+  sim::Rng rng_;  // the simulator's generator: the same seed gives the same readings with any standard library
 };
 
 /// What the calibration found: τ = (reading − offset) / gain.

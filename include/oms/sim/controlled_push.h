@@ -6,6 +6,7 @@
 #include "oms/control/push_task.h"
 #include "oms/geometry/pose2.h"
 #include "oms/models/box_params.h"
+#include "oms/robot/arm_finger.h"
 #include "oms/sim/jsonl_log.h"
 #include "oms/sim/scenario.h"
 
@@ -40,7 +41,21 @@ struct ControlledPushRequest {
   double plan_margin = 1.0;
   double success_position_m = 0.005;  ///< success: final error within these, one face, within the time limit
   double success_yaw_rad = 2.0 * 0.017453292519943295;
+  /// Push through the arm (robot::ArmFinger): the fingertip velocity the task commands is executed by the KUKA
+  /// LWR 4's velocity IK and the world's finger follows the velocity the arm achieved; the force the task sees is
+  /// estimated from the arm's simulated, calibrated finger torque sensors (from the truth's contact force, at the
+  /// world force reading's stamps) instead of the world's force sensor. The arm's tip starts at the scenario's
+  /// finger start: the simulator's z = 0 is the table top, the arm's W has the table top at z = 0.85 m, so the
+  /// arm's tip is at (finger_start_W, 0.85 + finger_height_m). The own-model planning (CheckFeasibility) stays
+  /// free-finger. @throws std::runtime_error from RunControlledPush if the start is not reachable finger-down.
+  bool arm = false;
+  /// The arm's options; its seed is replaced by one derived from `seed`, its torque noise by 0 without
+  /// sensor_noise.
+  robot::ArmFingerOptions arm_options;
 };
+
+/// Height of the table top in the arm's world frame W (the simulator's z = 0) [m].
+inline constexpr double kArmTableHeight_m = 0.85;
 
 /// The feasibility check's verdict.
 struct Feasibility {
@@ -65,6 +80,15 @@ struct ControlledPushResult {
   double finger_slip_fraction = 0.0;  ///< share of the pushing steps in which the truth's finger slipped
   double push_time_s = 0.0;
   int camera_outliers_rejected = 0;
+  /// with ControlledPushRequest::arm: the arm's figures over the run (else 0)
+  bool arm_used = false;
+  double arm_tilt_deg = 0.0;                    ///< the finger's tilt from vertical at the start (0: finger down)
+  double max_tilt_deg = 0.0;                    ///< … and its maximum over the run (the orientation yielded)
+  double max_joint_speed_rad_s = 0.0;          ///< max |q̇_i| over the run and joints
+  double min_joint_limit_margin_deg = 0.0;     ///< min distance of a joint to its nearer limit
+  double max_orientation_error_deg = 0.0;      ///< max angle of the tip from the orientation held
+  double max_tip_speed_shortfall_mps = 0.0;    ///< max |v_cmd − v_achieved| (the arm could not follow)
+  double force_rms_error_N = 0.0;              ///< RMS of |f_estimated − f_true| over the force readings in contact
 };
 
 /// The scenario a controlled push runs in: the truth object at `start`, sensors at their defaults (or ideal), the
