@@ -16,6 +16,12 @@ Eigen::Vector2d CameraBiasAt(const Eigen::Vector4d& state, const Eigen::Vector2d
 }
 }  // namespace
 
+geometry::Pose2 PoseTracker::Recorrected(const geometry::Pose2& X, const Eigen::Vector4d& from,
+                                         const Eigen::Vector4d& to) {
+  const Eigen::Vector2d dp = CameraBiasAt(from, X.translation()) - CameraBiasAt(to, X.translation());
+  return geometry::Pose2(X.translation() + dp, X.theta() - (to(2) - from(2)));
+}
+
 PoseTracker::PoseTracker(const models::BoxModel& model, const Params& params) : model_(model), params_(params) {
   const double b2 = params_.bias_prior_std_m * params_.bias_prior_std_m;
   const double y2 = params_.yaw_bias_prior_std_rad * params_.yaw_bias_prior_std_rad;
@@ -69,19 +75,13 @@ void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen
       state_ += delta;
       cov_ -= K * PH.transpose();
       cov_ = 0.5 * (cov_ + cov_.transpose());
-      const auto shift = [&](const geometry::Pose2& X) {
-        const Eigen::Vector2d dp = CameraBiasAt(before, X.translation()) - CameraBiasAt(state_, X.translation());
-        return geometry::Pose2(X.translation() + dp, X.theta() - delta(2));
-      };
-      X_ = shift(X_);
-      for (int i = 0; i < size_; ++i) {
-        Entry& e = history_[(head_ - i + kHistory) % kHistory];
-        e.X = shift(e.X);
-      }
+      // the stored estimates keep the correction they were made with and are moved to the present one when a
+      // frame is compared with them (Corrected): O(1) per touch
+      X_ = Recorrected(X_, before, state_);
     }
   }
   head_ = (head_ + 1) % kHistory;
-  history_[head_] = Entry{t_, X_};
+  history_[head_] = Entry{t_, X_, state_};
   size_ = std::min(size_ + 1, kHistory);
 }
 
@@ -96,7 +96,7 @@ void PoseTracker::OnCamera(const sim::CameraReading& raw) {
     t_ = std::max(t_, frame.stamp_s);
     head_ = 0;
     size_ = 1;
-    history_[0] = Entry{t_, X_};
+    history_[0] = Entry{t_, X_, state_};
     return;
   }
   // the estimate at the frame's stamp: the newest history entry not after it
@@ -106,7 +106,7 @@ void PoseTracker::OnCamera(const sim::CameraReading& raw) {
     idx = j;
     if (history_[j].t <= frame.stamp_s) break;
   }
-  const geometry::Pose2& X_then = history_[idx].X;
+  const geometry::Pose2 X_then = Recorrected(history_[idx].X, history_[idx].state, state_);
   const Eigen::Vector2d e_p = frame.X_WO.translation() - X_then.translation();
   const double e_yaw = geometry::WrapAngle(frame.X_WO.theta() - X_then.theta());
   if (e_p.norm() > params_.gate_position_m || std::abs(e_yaw) > params_.gate_yaw_rad) {
@@ -119,7 +119,7 @@ void PoseTracker::OnCamera(const sim::CameraReading& raw) {
     ++resets_;
     const geometry::Pose2 since = X_then.Inverse() * X_;
     X_ = frame.X_WO * since;
-    for (int i = 0; i < size_; ++i) history_[(head_ - i + kHistory) % kHistory].X = X_;
+    for (int i = 0; i < size_; ++i) history_[(head_ - i + kHistory) % kHistory] = Entry{t_, X_, state_};
     return;
   }
   consecutive_outliers_ = 0;

@@ -63,7 +63,10 @@ class PoseTracker {
   struct Entry {
     double t = 0.0;
     geometry::Pose2 X;
+    Eigen::Vector4d state = Eigen::Vector4d::Zero();  // the calibration estimate X was corrected with
   };
+  // X corrected with calibration estimate `from`, re-expressed with `to`
+  static geometry::Pose2 Recorrected(const geometry::Pose2& X, const Eigen::Vector4d& from, const Eigen::Vector4d& to);
   static constexpr int kHistory = 256;  // 2.56 s at 100 Hz, more than any latency
   models::BoxModel model_;
   Params params_;
