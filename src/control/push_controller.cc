@@ -444,20 +444,16 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   const double w_far = std::clamp((d_A - 0.5 * L) / ((1.0 - 0.5) * L), 0.0, 1.0);
   double curvature = w_far * curvature_far + (1.0 - w_far) * curvature_near;
   if (on_path) {
-    // track the plan: the reference pose of the object at s (P₀ on the path with the path's heading), the
-    // current contact's nonholonomic point against where it would be in the reference pose, and the object's yaw
-    // against the reference yaw; feed-forward the path's curvature, feed back both errors critically damped per
-    // metre with what the cone leaves beyond the feed-forward
+    // track the plan with the nonholonomic point of the current contact (it moves along h): its offset to the left
+    // of the path and its heading θ + ∠h against the path's at its projection; feed-forward the path's curvature,
+    // feed back both errors critically damped per metre with what the cone leaves beyond the feed-forward
     const PathPose ref = plan->path.At(s_path);
     const double kappa_ref = plan->path.CurvatureAt(s_path);
-    // the nonholonomic point of the current contact (it moves along h) against the path: its offset to the left
-    // of the path and its heading θ + ∠h against the path's
     const Eigen::Vector2d dP_ref = P_W - ref.p;
     const double e_y = -std::sin(ref.psi) * dP_ref.x() + std::cos(ref.psi) * dP_ref.y();
     const double e_psi = geometry::WrapAngle(X_WO.theta() + h_angle - ref.psi);
     const double kappa_fb = std::max(kappa_max - std::abs(kappa_ref), 0.3 * kappa_max);
     const double w_p = std::min(3.0 / L, std::sqrt(kappa_fb / params_.path_error_scale_m));
-    // in the last L/2 the lateral term fades out and the heading term stiffens, as in the near law
     const double curvature_path = kappa_ref - w_p * w_p * e_y - 2.0 * w_p * std::sin(e_psi);
     // on the last of the lead-in the near law takes over: the approach line of the current contact (the direction
     // the object translates in without turning), so that position and yaw end at the goal together

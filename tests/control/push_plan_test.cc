@@ -171,5 +171,51 @@ TEST(PoseTracker, LearnsTheCameraRotationAndTranslationByTouch) {
       << task.tracker().camera_bias().transpose();
 }
 
+// The planned-path guidance drives a whole push: ideal sensors, the own-model world, a goal 30 cm away and 20° turned
+// whose plan is an S (RSL, 0.9 rad of turning, within half the cone's capacity): the law tracks the plan (on_path)
+// and ends within the success bounds in position and yaw.
+TEST(PlannedPathGuidance, TracksThePlanToTheGoal) {
+  const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
+  sim::Scenario s;
+  s.object = truth;
+  s.truth = sim::TruthKind::kEllipsoid;
+  s.initial_pose = Pose2(0.9, -0.3, 0.0);
+  s.camera.xy_std_m = 0.0;
+  s.camera.yaw_std_rad = 0.0;
+  s.camera.drop_probability = 0.0;
+  s.camera.outlier_probability = 0.0;
+  s.camera.latency_s = 0.0;
+  s.camera.calibration_offset = Pose2();
+  s.finger_sensor.position_std_m = 0.0;
+  s.finger_sensor.velocity_std_mps = 0.0;
+  s.finger_height_m = 0.05;
+  s.duration_s = 40.0;
+  const models::BoxModel believed(truth);
+  const Pose2 goal(0.6, -0.25, 20.0 * kDeg);
+  PushTaskParams params;
+  params.controller.guidance = Guidance::kPlannedPath;
+  const PushController controller(believed, params.controller);
+  const PushingPoint pp = controller.ChoosePushingPoint(s.initial_pose, goal, params.finger_radius_m);
+  s.finger_start_W = s.initial_pose * (pp.p_OC - pp.n_in_O * 0.08);
+  sim::World world(s);
+  PushTask task(believed, goal, params);
+  sim::Readings rd;
+  int on_path = 0, pushing = 0;
+  while (!task.done() && !world.done()) {
+    rd = world.Step(task.Update(world.time(), rd.force, rd.finger, rd.camera));
+    if (task.phase() == TaskPhase::kPush && task.last_command().status == PushStatus::kPushing) {
+      ++pushing;
+      on_path += task.last_command().on_path ? 1 : 0;
+    }
+  }
+  ASSERT_TRUE(task.done());
+  ASSERT_TRUE(task.plan().valid);
+  EXPECT_GT(task.plan().turning_rad, 0.2);  // not a straight line: the plan turns
+  EXPECT_GT(on_path, 0.9 * pushing);
+  const Pose2& X = world.truth().X_WO;
+  EXPECT_LT((X.translation() - goal.translation()).norm(), 0.005) << task.end_reason();
+  EXPECT_LT(std::abs(std::remainder(X.theta() - goal.theta(), 2.0 * std::numbers::pi)), 2.0 * kDeg);
+}
+
 }  // namespace
 }  // namespace oms::control
