@@ -448,14 +448,16 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
                                {"min_joint_limit_margin_deg", r.min_joint_limit_margin_deg},
                                {"max_orientation_error_deg", r.max_orientation_error_deg},
                                {"max_tip_speed_shortfall_mps", r.max_tip_speed_shortfall_mps},
-                               {"force_rms_error_N", r.force_rms_error_N}}
+                               {"force_rms_error_N", r.force_rms_error_N},
+                               {"joint_impedance", q.arm_options.joint_impedance},
+                               {"max_deflection_mm", r.max_arm_deflection_mm}}
                         : json(nullptr);
   return j;
 }
 
 json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
-                    bool arm) {
+                    bool arm, bool impedance) {
   oms::sim::ControlledPushRequest q;
   q.truth = oms::models::ResolveObject(object);
   q.start = ParsePose(from, "--from");
@@ -465,7 +467,8 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   q.believed = oms::sim::PerturbParams(q.truth, mismatch, q.seed);
   q.believed_uncertainty = mismatch;
   q.run_declined = force;
-  q.arm = arm;
+  q.arm = arm || impedance;
+  q.arm_options.joint_impedance = impedance;
   oms::sim::ControlledPushResult r;
   WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunControlledPush(q, log); });
   json j = ControlledPushJson(q, r);
@@ -514,7 +517,7 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 json BenchControl(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
-                  int threads, bool list_trials, int pokes, bool arm) {
+                  int threads, bool list_trials, int pokes, bool arm, bool impedance) {
   if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
   const BoxParams p = oms::models::ResolveObject(object);
   const auto kind = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
@@ -524,7 +527,8 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
   for (int i = 0; i < trials; ++i) {
     reqs.push_back(BenchTrial(p, kind, s, i, mismatch, pokes));
     reqs.back().run_declined = true;  // push the declined ones anyway: is declining honest?
-    reqs.back().arm = arm;
+    reqs.back().arm = arm || impedance;
+    reqs.back().arm_options.joint_impedance = impedance;
   }
   std::vector<oms::sim::ControlledPushResult> res(reqs.size());
   std::vector<std::string> errors(reqs.size());
@@ -576,7 +580,8 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"trials", trials},
             {"mismatch", mismatch},
             {"pokes", pokes},
-            {"arm", arm},
+            {"arm", arm || impedance},
+            {"joint_impedance", impedance},
             {"success_rate", success / n},
             {"success_rate_attempted", attempted > 0 ? success / static_cast<double>(attempted) : 0.0},
             {"declined_rate", declined / n},
@@ -687,6 +692,8 @@ int main(int argc, char** argv) {
   push->add_flag("--force", push_force, "push even if the feasibility check declines the goal");
   bool push_arm = false;
   push->add_flag("--arm", push_arm, "with --from/--to: push through the simulated arm (VFclik IK, force from joint torques)");
+  bool push_impedance = false;
+  push->add_flag("--impedance", push_impedance, "with --from/--to: through the arm with joint impedance (the contact deflects it); implies --arm");
 
   std::string scenario_path, world, log_path;
   long long seed = -1;
@@ -720,6 +727,8 @@ int main(int argc, char** argv) {
   bench->add_option("--pokes", bench_pokes, "control: strong pokes (10 mm, 10 deg) per trial, 3 s apart from 6 s (default 0)");
   bool bench_arm = false;
   bench->add_flag("--arm", bench_arm, "control: push through the simulated arm");
+  bool bench_impedance = false;
+  bench->add_flag("--impedance", bench_impedance, "control: through the arm with joint impedance; implies --arm");
   bench->add_flag("--json", as_json, "print one JSON object");
 
   std::string ts_world, ts_log;
@@ -770,7 +779,7 @@ int main(int argc, char** argv) {
       out = Demo();
     } else if (*bench) {
       out = bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
-                                                   bench_threads, bench_list, bench_pokes, bench_arm)
+                                                   bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -794,7 +803,7 @@ int main(int argc, char** argv) {
       } else if (*push && (!push_from.empty() || !push_to.empty())) {
         if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
-                             push_arm);
+                             push_arm, push_impedance);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

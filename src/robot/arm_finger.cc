@@ -114,6 +114,8 @@ ArmFinger::ArmFinger(const Eigen::Vector3d& p_WT_start, const ArmFingerOptions& 
   }
   q_ = r.q_final;
   arm_.CalcPoseAndJacobian(q_, X_WT_, J_W_);
+  p_WT_actual_ = X_WT_.translation();
+  if (options.joint_impedance) impedance_.emplace(arm_, q_, options.impedance);
 
   // the finger at its pushing posture, then the thesis' calibration with the known weight (sec. A.2.3.1)
   const Eigen::Vector3d& theta = options.finger_theta;
@@ -135,7 +137,15 @@ ArmFinger::ArmFinger(const Eigen::Vector3d& p_WT_start, const ArmFingerOptions& 
 }
 
 const Eigen::Vector3d& ArmFinger::Step(const Eigen::Vector3d& v_cmd_W, double dt) {
-  if (!v_cmd_W.allFinite() || !(dt > 0.0) || !std::isfinite(dt)) {
+  return Step(v_cmd_W, dt, Eigen::Vector3d::Zero());
+}
+
+Eigen::Vector3d ArmFinger::CalcDeflection() const {
+  return impedance_ ? Eigen::Vector3d(p_WT_actual_ - X_WT_.translation()) : Eigen::Vector3d::Zero();
+}
+
+const Eigen::Vector3d& ArmFinger::Step(const Eigen::Vector3d& v_cmd_W, double dt, const Eigen::Vector3d& f_on_tip_W) {
+  if (!v_cmd_W.allFinite() || !f_on_tip_W.allFinite() || !(dt > 0.0) || !std::isfinite(dt)) {
     throw std::invalid_argument("ArmFinger::Step: the command must be finite and dt > 0");
   }
   // X_WT_ and J_W_ are those of the current q (from the last step or the constructor)
@@ -160,7 +170,15 @@ const Eigen::Vector3d& ArmFinger::Step(const Eigen::Vector3d& v_cmd_W, double dt
   q_ = q_.cwiseMax(arm_.q_min()).cwiseMin(arm_.q_max());
   arm_.CalcPoseAndJacobian(q_, X_WT_, J_W_);
   // the velocity the tip really had over the step; a yielded orientation is held from here on
-  v_achieved_ = (X_WT_.translation() - p_WT_before) / dt;
+  if (impedance_) {
+    // the joints follow the commanded angles as springs, under the contact force
+    impedance_->Step(q_, f_on_tip_W, dt);
+    const Eigen::Vector3d p_before = p_WT_actual_;
+    p_WT_actual_ = impedance_->CalcTipPosition();
+    v_achieved_ = (p_WT_actual_ - p_before) / dt;
+  } else {
+    v_achieved_ = (X_WT_.translation() - p_WT_before) / dt;
+  }
   if (yielded_) R_WG_ = X_WT_.linear();
   return v_achieved_;
 }

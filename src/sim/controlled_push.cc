@@ -47,6 +47,7 @@ struct ArmStats {
   double max_shortfall = 0.0;
   double force_error_sq = 0.0;
   std::int64_t force_samples = 0;
+  double max_deflection = 0.0;
 
   void Observe(const robot::ArmFinger& arm, const Eigen::Vector3d& v_cmd, const Eigen::Vector3d& v_arm) {
     max_joint_speed = std::max(max_joint_speed, arm.last_qdot().cwiseAbs().maxCoeff());
@@ -54,6 +55,7 @@ struct ArmStats {
     max_orientation_error = std::max(max_orientation_error, arm.CalcOrientationError());
     max_tilt = std::max(max_tilt, arm.CalcTilt());
     max_shortfall = std::max(max_shortfall, (v_cmd - v_arm).norm());
+    max_deflection = std::max(max_deflection, arm.CalcDeflection().norm());
   }
   void ObserveForce(const Eigen::Vector3d& error) {
     force_error_sq += error.squaredNorm();
@@ -68,6 +70,7 @@ struct ArmStats {
     out.min_joint_limit_margin_deg = min_margin * kDeg;
     out.max_orientation_error_deg = max_orientation_error * kDeg;
     out.max_tip_speed_shortfall_mps = max_shortfall;
+    out.max_arm_deflection_mm = 1e3 * max_deflection;
     out.force_rms_error_N =
         force_samples > 0 ? std::sqrt(force_error_sq / static_cast<double>(force_samples)) : 0.0;
   }
@@ -102,7 +105,8 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   }
   const auto step_world = [&](const Eigen::Vector3d& v_cmd) -> Readings {
     if (!arm) return world.Step(v_cmd);
-    const Eigen::Vector3d v_arm = arm->Step(v_cmd, s.dt_s);
+    // the object pushes the tip back with −f (f: the finger's force on the object); a joint-impedance arm gives way
+    const Eigen::Vector3d v_arm = arm->Step(v_cmd, s.dt_s, -world.truth().f_W);
     arm_stats.Observe(*arm, v_cmd, v_arm);
     Readings r = world.Step(v_arm);
     if (r.force) {

@@ -127,6 +127,24 @@ Eigen::Vector3d RandomForce(sim::Rng& rng) {
   return (1.0 + 4.0 * rng.Uniform01()) * f.normalized();
 }
 
+// With joint impedance the contact force deflects the tip: holding still under 3 N, the tip settles C f away from
+// the commanded pose (C = J K⁻¹ Jᵀ at that pose, ImpedanceArm's closed form), and the kinematic arm does not move.
+TEST(ArmFinger, JointImpedanceGivesWayToTheContactForce) {
+  ArmFingerOptions options;
+  options.joint_impedance = true;
+  ArmFinger arm(Eigen::Vector3d(0.7, -0.25, kTable_m + 0.05), options);
+  const Eigen::Vector3d f(-3.0, 1.0, 0.0);
+  const ImpedanceArm reference(arm.arm(), arm.q(), options.impedance);
+  const Eigen::Vector3d predicted = reference.CalcTipCompliance() * f;
+  for (int i = 0; i < 3000; ++i) arm.Step(Eigen::Vector3d::Zero(), 0.001, f);
+  EXPECT_GT(predicted.norm(), 5e-4);
+  EXPECT_NEAR((arm.CalcDeflection() - predicted).norm(), 0.0, 0.02 * predicted.norm())
+      << arm.CalcDeflection().transpose() << " vs " << predicted.transpose();
+  ArmFinger rigid(Eigen::Vector3d(0.7, -0.25, kTable_m + 0.05));
+  for (int i = 0; i < 100; ++i) rigid.Step(Eigen::Vector3d::Zero(), 0.001, f);
+  EXPECT_EQ(rigid.CalcDeflection().norm(), 0.0);
+}
+
 TEST(ArmFinger, ForceFromCalibratedTorqueSensorsNoiseFree) {
   ArmFingerOptions o;
   o.torque_noise_std_Nm = 0.0;

@@ -6,7 +6,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <optional>
+
 #include "oms/robot/finger_kinematics.h"
+#include "oms/robot/impedance_arm.h"
 #include "oms/robot/kinematic_chain.h"
 #include "oms/robot/torque_sensors.h"
 #include "oms/robot/vector_field.h"
@@ -57,15 +60,20 @@ struct ArmFingerOptions {
   double calibration_mass_kg = 0.2;
   int calibration_samples = 200;
   std::uint64_t seed = 1;
+  /// Joint impedance (ImpedanceArm): the IK's integrated angles become the commanded angles of an arm whose joints
+  /// are springs, so the contact force deflects the tip (Step's f_on_tip_W); false: the kinematic arm.
+  bool joint_impedance = false;
+  ImpedanceParams impedance;
 };
 
 /// The KUKA LWR 4 + finger standing between a push task and the world: the task's fingertip velocity command is
 /// executed by the arm (weighted DLS velocity IK, the finger pointing down) and the fingertip force the task sees
 /// is estimated from simulated, calibrated finger joint torque sensors.
 ///
-/// Kinematic arm (q ← q + q̇ dt, no dynamics, no impedance): the "achieved" tip velocity is the tip's displacement
+/// Kinematic arm by default (q ← q + q̇ dt, no dynamics): the "achieved" tip velocity is the tip's displacement
 /// over the step divided by dt, so a world finger commanded with it follows the arm's tip exactly (up to its own
-/// lag). Frames: W the robot's world (z up, the table top at z = 0.85 m), T the fingertip centre, H the finger base.
+/// lag). With ArmFingerOptions::joint_impedance the angles q are the commands of an ImpedanceArm and the tip
+/// returned is the one the contact force has deflected. Frames: W the robot's world (z up, the table top at z = 0.85 m), T the fingertip centre, H the finger base.
 class ArmFinger {
  public:
   /// The repository arm (LoadArmWithFinger at CalcRosieRightArmMount) with the tip brought to p_WT_start, finger
@@ -80,6 +88,12 @@ class ArmFinger {
   /// velocity the arm achieved in W [m/s] (valid until the next call). Allocates nothing.
   /// @throws std::invalid_argument for a non-finite command or dt ≤ 0.
   const Eigen::Vector3d& Step(const Eigen::Vector3d& v_cmd_W, double dt);
+  /// The same with the force the environment exerts on the tip, f_on_tip_W [N, W]: with joint_impedance the joints
+  /// follow the IK's angles as springs under it and the velocity returned is the deflected tip's; without, it is
+  /// ignored.
+  const Eigen::Vector3d& Step(const Eigen::Vector3d& v_cmd_W, double dt, const Eigen::Vector3d& f_on_tip_W);
+  /// With joint_impedance: the tip's deflection from the commanded pose, p_WT(actual) − p_WT(q()) [m]; else zero.
+  Eigen::Vector3d CalcDeflection() const;
 
   /// The force the finger's torque sensors report: f_W_true (the force of the finger ON the object, in W [N], as
   /// sim::TruthState::f_W) loads the finger with its reaction, τ = J_θᵀ f_H; the sensors corrupt τ (scale,
@@ -127,6 +141,8 @@ class ArmFinger {
   Eigen::Vector3d v_achieved_ = Eigen::Vector3d::Zero();
   bool yielded_ = false;
   std::int64_t yield_steps_ = 0;
+  std::optional<ImpedanceArm> impedance_;  // the deflectable arm, when options_.joint_impedance
+  Eigen::Vector3d p_WT_actual_ = Eigen::Vector3d::Zero();
   // the finger at its fixed posture
   Eigen::Matrix3d R_HT_ = Eigen::Matrix3d::Identity();
   SimulatedTorqueSensors sensors_;

@@ -89,6 +89,7 @@ struct ControlledPushResult {
   double max_orientation_error_deg = 0.0;      ///< max angle of the tip from the orientation held
   double max_tip_speed_shortfall_mps = 0.0;    ///< max |v_cmd − v_achieved| (the arm could not follow)
   double force_rms_error_N = 0.0;              ///< RMS of |f_estimated − f_true| over the force readings in contact
+  double max_arm_deflection_mm = 0.0;          ///< with joint impedance: the tip's largest deflection by the contact
 };
 
 /// The scenario a controlled push runs in: the truth object at `start`, sensors at their defaults (or ideal), the
