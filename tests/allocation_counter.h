@@ -15,10 +15,19 @@ inline std::atomic<long>& AllocationCounter() {
 inline long AllocationCount() { return AllocationCounter().load(); }
 }  // namespace oms::testing
 
-void* operator new(std::size_t n) {
+// GCC (-O2, sanitizers on) inlines these into callers and then sees free() of a pointer from operator new: the
+// replacement pair is consistent (malloc/free underneath), so that warning does not apply here
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+[[gnu::noinline]] void* operator new(std::size_t n) {
   ++oms::testing::AllocationCounter();
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
