@@ -134,30 +134,36 @@ TEST(ChoosePushingPoint, PicksTheFaceThatFacesTheGoalAndItsCentre) {
   EXPECT_NEAR(left.n_in_O.y(), 1.0, 1e-12);
 }
 
+// A push in the own-model world with noiseless sensors (the camera's latency and calibration error as given by the
+// caller), the finger 8 cm behind the pushing point pp.
+sim::Scenario NoiselessPush(const models::BoxParams& truth, const Pose2& start, const PushingPoint& pp) {
+  sim::Scenario s;
+  s.object = truth;
+  s.truth = sim::TruthKind::kEllipsoid;
+  s.initial_pose = start;
+  s.camera.xy_std_m = 0.0;
+  s.camera.yaw_std_rad = 0.0;
+  s.camera.drop_probability = 0.0;
+  s.camera.outlier_probability = 0.0;
+  s.finger_sensor.position_std_m = 0.0;
+  s.finger_sensor.velocity_std_mps = 0.0;
+  s.finger_height_m = 0.05;
+  s.duration_s = 40.0;
+  s.finger_start_W = start * (pp.p_OC - pp.n_in_O * 0.08);
+  return s;
+}
+
 // The camera's calibration error is a rigid transform (translation and rotation of its frame); touches measure it
 // as the object moves and turns. A push with the default camera error and ideal noise: the tracker ends with the
 // rotation within 0.15° and the translation within 1.5 mm of the truth, where the prior was 0 ± 0.5° and ± 5 mm.
 TEST(PoseTracker, LearnsTheCameraRotationAndTranslationByTouch) {
   const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
-  sim::Scenario s;
-  s.object = truth;
-  s.truth = sim::TruthKind::kEllipsoid;
-  s.initial_pose = Pose2(0.96, -0.28, 0.0);
-  s.seed = 5;
-  s.camera.xy_std_m = 0.0;
-  s.camera.yaw_std_rad = 0.0;
-  s.camera.drop_probability = 0.0;
-  s.camera.outlier_probability = 0.0;
-  s.camera.calibration_offset = Pose2(0.0015, -0.001, 0.3 * kDeg);
-  s.finger_sensor.position_std_m = 0.0;
-  s.finger_sensor.velocity_std_mps = 0.0;
-  s.finger_height_m = 0.05;
-  s.duration_s = 40.0;
   const models::BoxModel believed(truth);
-  const Pose2 goal(0.7, -0.12, 0.0);
+  const Pose2 start(0.96, -0.28, 0.0), goal(0.7, -0.12, 0.0);
   const PushController controller(believed);
-  const PushingPoint pp = controller.ChoosePushingPoint(s.initial_pose, goal, 0.01);
-  s.finger_start_W = s.initial_pose * (pp.p_OC - pp.n_in_O * 0.08);
+  sim::Scenario s = NoiselessPush(truth, start, controller.ChoosePushingPoint(start, goal, 0.01));
+  s.seed = 5;
+  s.camera.calibration_offset = Pose2(0.0015, -0.001, 0.3 * kDeg);
   sim::World world(s);
   PushTask task(believed, goal);
   sim::Readings rd;
@@ -176,27 +182,14 @@ TEST(PoseTracker, LearnsTheCameraRotationAndTranslationByTouch) {
 // and ends within the success bounds in position and yaw.
 TEST(PlannedPathGuidance, TracksThePlanToTheGoal) {
   const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
-  sim::Scenario s;
-  s.object = truth;
-  s.truth = sim::TruthKind::kEllipsoid;
-  s.initial_pose = Pose2(0.9, -0.3, 0.0);
-  s.camera.xy_std_m = 0.0;
-  s.camera.yaw_std_rad = 0.0;
-  s.camera.drop_probability = 0.0;
-  s.camera.outlier_probability = 0.0;
-  s.camera.latency_s = 0.0;
-  s.camera.calibration_offset = Pose2();
-  s.finger_sensor.position_std_m = 0.0;
-  s.finger_sensor.velocity_std_mps = 0.0;
-  s.finger_height_m = 0.05;
-  s.duration_s = 40.0;
   const models::BoxModel believed(truth);
-  const Pose2 goal(0.6, -0.25, 20.0 * kDeg);
+  const Pose2 start(0.9, -0.3, 0.0), goal(0.6, -0.25, 20.0 * kDeg);
   PushTaskParams params;
   params.controller.guidance = Guidance::kPlannedPath;
   const PushController controller(believed, params.controller);
-  const PushingPoint pp = controller.ChoosePushingPoint(s.initial_pose, goal, params.finger_radius_m);
-  s.finger_start_W = s.initial_pose * (pp.p_OC - pp.n_in_O * 0.08);
+  sim::Scenario s = NoiselessPush(truth, start, controller.ChoosePushingPoint(start, goal, params.finger_radius_m));
+  s.camera.latency_s = 0.0;
+  s.camera.calibration_offset = Pose2();
   sim::World world(s);
   PushTask task(believed, goal, params);
   sim::Readings rd;
