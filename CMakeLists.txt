@@ -26,6 +26,11 @@ find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
 # kdl_parser's own CMake config drags in the ROS 2 ament/pluginlib machinery (and a Python package at configure
 # time) for nothing we use: find the plain library and header instead
+# recorded pushes (the MIT push dataset) are HDF5 files; the C library is enough. Found through pkg-config:
+# CMake's FindHDF5 test-compiles C, a language this project does not enable
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OMS_HDF5 REQUIRED hdf5)
+find_library(OMS_HDF5_LIBRARY hdf5 HINTS ${OMS_HDF5_LIBRARY_DIRS} REQUIRED NO_DEFAULT_PATH)
 find_library(OMS_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
 find_path(OMS_KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
 
@@ -57,11 +62,14 @@ target_include_directories(oms PRIVATE ${PROJECT_SOURCE_DIR}/src PUBLIC
 target_link_libraries(oms PUBLIC Eigen3::Eigen PRIVATE yaml-cpp mujoco::mujoco $<BUILD_INTERFACE:oms_build_flags>)
 # KDL exports a plain library name, kdl_parser none at all (found above); their headers are in /usr/include
 target_include_directories(oms SYSTEM PRIVATE ${OMS_KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_include_directories(oms SYSTEM PRIVATE ${OMS_HDF5_INCLUDE_DIRS})
+target_link_libraries(oms PRIVATE ${OMS_HDF5_LIBRARY})
 target_link_libraries(oms PRIVATE ${OMS_KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
 set_target_properties(oms PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME oms)
 
 # the command-line program
-add_executable(oms_cli apps/oms_main.cc)
+file(GLOB OMS_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cc)
+add_executable(oms_cli ${OMS_CLI_SOURCES})
 set_target_properties(oms_cli PROPERTIES OUTPUT_NAME oms RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(oms_cli PRIVATE oms nlohmann_json::nlohmann_json CLI11::CLI11 oms_build_flags)
 

@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "commands.h"
 #include "oms/mechanics/exact_limit_surface.h"
 #include "oms/mechanics/limit_surface_comparison.h"
 #include "oms/mechanics/pressure_distribution.h"
@@ -758,6 +759,10 @@ int main(int argc, char** argv) {
   auto* demo = app.add_subcommand("demo", "the main job: the box model on the built-in catalog");
   demo->add_flag("--json", as_json, "print one JSON object");
 
+  // subcommands defined in their own files (apps/*_command.cc)
+  std::vector<std::pair<CLI::App*, oms::cli::CommandRunner>> external;
+  for (const auto& factory : oms::cli::Commands()) external.push_back(factory(app, as_json));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -771,7 +776,10 @@ int main(int argc, char** argv) {
 
   try {
     json out;
-    if (*objects_cmd) {
+    const auto chosen = std::find_if(external.begin(), external.end(), [](const auto& e) { return bool(*e.first); });
+    if (chosen != external.end()) {
+      out = chosen->second();
+    } else if (*objects_cmd) {
       json list = json::array();
       for (const auto& p : oms::models::BuiltinCatalog()) list.push_back(ObjectJson(p));
       out = {{"objects", list}};
