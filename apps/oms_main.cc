@@ -458,8 +458,9 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
 
 json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
-                    bool arm, bool impedance) {
+                    bool arm, bool impedance, const std::string& estimator) {
   oms::sim::ControlledPushRequest q;
+  q.task.use_pose_filter = estimator == "filter";
   q.truth = oms::models::ResolveObject(object);
   q.start = ParsePose(from, "--from");
   q.goal = ParsePose(to, "--to");
@@ -474,6 +475,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunControlledPush(q, log); });
   json j = ControlledPushJson(q, r);
   j["mismatch"] = mismatch;
+  j["estimator"] = q.task.use_pose_filter ? "filter" : "tracker";
   j["log"] = log_path.empty() ? json(nullptr) : json(log_path);
   return j;
 }
@@ -518,7 +520,7 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 json BenchControl(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
-                  int threads, bool list_trials, int pokes, bool arm, bool impedance) {
+                  int threads, bool list_trials, int pokes, bool arm, bool impedance, const std::string& estimator) {
   if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
   const BoxParams p = oms::models::ResolveObject(object);
   const auto kind = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
@@ -530,6 +532,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().run_declined = true;  // push the declined ones anyway: is declining honest?
     reqs.back().arm = arm || impedance;
     reqs.back().arm_options.joint_impedance = impedance;
+    reqs.back().task.use_pose_filter = estimator == "filter";
   }
   std::vector<oms::sim::ControlledPushResult> res(reqs.size());
   std::vector<std::string> errors(reqs.size());
@@ -583,6 +586,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"pokes", pokes},
             {"arm", arm || impedance},
             {"joint_impedance", impedance},
+            {"estimator", estimator},
             {"success_rate", success / n},
             {"success_rate_attempted", attempted > 0 ? success / static_cast<double>(attempted) : 0.0},
             {"declined_rate", declined / n},
@@ -695,6 +699,9 @@ int main(int argc, char** argv) {
   push->add_flag("--arm", push_arm, "with --from/--to: push through the simulated arm (VFclik IK, force from joint torques)");
   bool push_impedance = false;
   push->add_flag("--impedance", push_impedance, "with --from/--to: through the arm with joint impedance (the contact deflects it); implies --arm");
+  std::string push_estimator = "tracker";
+  push->add_option("--estimator", push_estimator, "with --from/--to: the pose estimate the law runs on: tracker (complementary filter) or filter (Kalman fusion)")
+      ->check(CLI::IsMember({"tracker", "filter"}));
 
   std::string scenario_path, world, log_path;
   long long seed = -1;
@@ -730,6 +737,9 @@ int main(int argc, char** argv) {
   bench->add_flag("--arm", bench_arm, "control: push through the simulated arm");
   bool bench_impedance = false;
   bench->add_flag("--impedance", bench_impedance, "control: through the arm with joint impedance; implies --arm");
+  std::string bench_estimator = "tracker";
+  bench->add_option("--estimator", bench_estimator, "control: the pose estimate the law runs on: tracker or filter")
+      ->check(CLI::IsMember({"tracker", "filter"}));
   bench->add_flag("--json", as_json, "print one JSON object");
 
   std::string ts_world, ts_log;
@@ -787,7 +797,8 @@ int main(int argc, char** argv) {
       out = Demo();
     } else if (*bench) {
       out = bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
-                                                   bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance)
+                                                   bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
+                                                   bench_estimator)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -811,7 +822,7 @@ int main(int argc, char** argv) {
       } else if (*push && (!push_from.empty() || !push_to.empty())) {
         if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
-                             push_arm, push_impedance);
+                             push_arm, push_impedance, push_estimator);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

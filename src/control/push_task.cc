@@ -154,14 +154,15 @@ PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG
       X_WG_(X_WG),
       params_(params),
       controller_(believed, params.controller),
-      tracker_(believed, params.tracker) {}
+      tracker_(believed, params.tracker),
+      filter_(believed, params.filter) {}
 
 int PushTask::faces_touched() const { return std::popcount(faces_mask_); }
 
 void PushTask::Replace(int edge, double t_s) {
   // a new point on the same face (one face per push), with the planned lean of the push line
   if (params_.controller.guidance == Guidance::kPlannedPath) {
-    point_ = controller_.ChoosePushingPoint(tracker_.estimate(), X_WG_, params_.finger_radius_m, nullptr, edge);
+    point_ = controller_.ChoosePushingPoint(estimate(), X_WG_, params_.finger_radius_m, nullptr, edge);
   } else {
     point_ = CalcPushingPointOnFace(model_.support_O(), edge, params_.face_edge == edge ? params_.push_angle_rad : 0.0,
                                     params_.controller.corner_margin_m);
@@ -169,7 +170,7 @@ void PushTask::Replace(int edge, double t_s) {
   phase_ = TaskPhase::kBackOff;
   phase_start_s_ = t_s;
   back_off_from_W_ = p_WF_.head<2>();
-  back_off_dir_W_ = -tracker_.estimate().RotateToParent(point_->n_in_O);
+  back_off_dir_W_ = -estimate().RotateToParent(point_->n_in_O);
 }
 
 void PushTask::Plan(double t_s, bool keep_unless_no_longer) {
@@ -178,7 +179,7 @@ void PushTask::Plan(double t_s, bool keep_unless_no_longer) {
     plan_ = PushPlan{};
     return;
   }
-  const geometry::Pose2& X = tracker_.estimate();
+  const geometry::Pose2& X = estimate();
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(X.TransformToChild(p_WF_.head<2>()));
   // a periodic re-plan keeps the plan's share of the cone and lead-in (a tighter path would be shorter, and would
   // eat the margin the feedback needs); a first plan or one after a disturbance takes the best
@@ -205,9 +206,9 @@ void PushTask::Finish(const std::string& reason, double t_s) {
   // back off against the pushing direction (the face's inward normal in W), or straight back if unknown
   Eigen::Vector2d dir = -command_.head<2>();
   if (point_) {
-    const Eigen::Vector2d p_OF = tracker_.estimate().TransformToChild(p_WF_.head<2>());
+    const Eigen::Vector2d p_OF = estimate().TransformToChild(p_WF_.head<2>());
     const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OF);
-    dir = tracker_.estimate().RotateToParent(bp.normal);
+    dir = estimate().RotateToParent(bp.normal);
   }
   retreat_dir_W_ = dir.norm() > 0.0 ? Eigen::Vector2d(dir.normalized()) : Eigen::Vector2d::Zero();
 }
@@ -228,13 +229,27 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
       ++tare_samples_;
       tare_N_ += (force->f_W - tare_N_) / static_cast<double>(tare_samples_);
     }
-    touching_ = (force->f_W - tare_N_).head<2>().norm() > params_.touch_force_N;
+    force_N_ = force->f_W - tare_N_;
+    touching_ = force_N_.head<2>().norm() > params_.touch_force_N;
     if (touching_) last_touch_s_ = t_s;
   }
-  if (camera) tracker_.OnCamera(*camera);
+  if (camera) {
+    tracker_.OnCamera(*camera);
+    filter_.OnCamera(*camera);
+  }
   if (finger) {
     tracker_.Propagate(t_s, p_WF_.head<2>(), v_WF_.head<2>(), params_.finger_radius_m,
                        touching_ && phase_ == TaskPhase::kPush);
+    if (have_finger_) {
+      prediction::FingerInput in;
+      in.t_s = t_s;
+      in.p_WF = p_WF_.head<2>();
+      in.v_WF = v_WF_.head<2>();
+      in.f_W = force_N_.head<2>();
+      in.radius_m = params_.finger_radius_m;
+      in.touching = touching_ && phase_ != TaskPhase::kWaitForCamera && phase_ != TaskPhase::kToPreContact;
+      filter_.Propagate(in);
+    }
   }
   if (phase_ == TaskPhase::kPush) push_time_s_ += dt;
   if (phase_ != TaskPhase::kDone && phase_ != TaskPhase::kRetreat && t_s >= params_.time_limit_s) {
@@ -243,12 +258,12 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
   // the law runs when a finger reading arrives (the robot's state rate); the command is held in between
   if (!finger && phase_ != TaskPhase::kDone) return command_;
 
-  const geometry::Pose2& X = tracker_.estimate();
+  const geometry::Pose2& X = estimate();
   const double r = params_.finger_radius_m;
   command_.setZero();
   switch (phase_) {
     case TaskPhase::kWaitForCamera:
-      if (tracker_.initialized() && have_finger_) {
+      if (EstimatorReady() && have_finger_) {
         if (params_.face_edge >= 0) {
           point_ = CalcPushingPointOnFace(model_.support_O(), params_.face_edge, params_.push_angle_rad,
                                           params_.controller.corner_margin_m);
@@ -305,8 +320,8 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         break;
       }
       // a poke (the tracker re-seeded) or a contact that drifted out of the cone's usable part: re-place the finger
-      if (tracker_.resets() != tracker_resets_seen_ && replacements_ < params_.max_replacements) {
-        tracker_resets_seen_ = tracker_.resets();
+      if (EstimatorResets() != tracker_resets_seen_ && replacements_ < params_.max_replacements) {
+        tracker_resets_seen_ = EstimatorResets();
         ++replacements_;
         Replace(point_->edge, t_s);
         break;
@@ -315,13 +330,13 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
           plan_.path.length_m() - path_s_ > plan_.lead_in_m + params_.controller.near_distance_m) {
         Plan(t_s, /*keep_unless_no_longer=*/true);
       }
-      last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, tracker_.face_offset(), &plan_, &path_s_);
+      last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, FaceOffset(), &plan_, &path_s_);
       if (last_.on_path && replans_ < params_.max_replans &&
           (std::abs(last_.path_lateral_m) > params_.replan_lateral_m ||
            std::abs(last_.path_heading_rad) > params_.replan_heading_rad)) {
         ++replans_;
         Plan(t_s);
-        last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, tracker_.face_offset(), &plan_, &path_s_);
+        last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, FaceOffset(), &plan_, &path_s_);
       }
       if (last_.status == PushStatus::kPushing && touching_ && replacements_ < params_.max_replacements) {
         const Eigen::Vector2d h = -last_.p_OC.normalized();  // the contact the law just found

@@ -88,6 +88,14 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   control::PushTaskParams task_params = q.task;
   const double half = 0.5 * std::max(q.believed.dimensions_m.x(), q.believed.dimensions_m.y());
   task_params.tracker.face_offset_prior_std_m = std::max(1e-4, q.believed_uncertainty * half / std::sqrt(3.0));
+  task_params.filter.face_offset_prior_std_m = task_params.tracker.face_offset_prior_std_m;
+  if (!q.sensor_noise) {
+    // ideal sensors: the filter believes them (nearly) exact
+    task_params.filter.camera_xy_std_m = 1e-5;
+    task_params.filter.camera_yaw_std_rad = 1e-5;
+    task_params.filter.bias_prior_std_m = 1e-5;
+    task_params.filter.yaw_bias_prior_std_rad = 1e-5;
+  }
   control::PushTask task(believed, q.goal, task_params);
   World world(s);
   world.SetLog(log);
@@ -122,6 +130,7 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   while (!task.done() && !world.done()) {
     const Eigen::Vector3d v_cmd = task.Update(world.time(), readings.force, readings.finger, readings.camera);
     readings = step_world(v_cmd);
+    if (q.observer) q.observer(world, readings, task);
     if (task.phase() == control::TaskPhase::kPush && world.truth().in_contact) {
       ++push_steps;
       const auto mode = world.truth().mode;

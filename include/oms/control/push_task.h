@@ -10,6 +10,7 @@
 #include "oms/control/push_controller.h"
 #include "oms/geometry/pose2.h"
 #include "oms/models/box_model.h"
+#include "oms/prediction/pose_filter.h"
 #include "oms/sim/sensors.h"
 
 namespace oms::control {
@@ -90,6 +91,10 @@ const char* ToString(TaskPhase phase);
 struct PushTaskParams {
   PushControllerParams controller;
   PoseTracker::Params tracker;
+  /// Run the law on the Kalman filter's fused estimate (prediction::PoseFilter: camera, touch and the sliding model,
+  /// latency compensated) instead of the PoseTracker's; both run, the choice decides which one the law reads.
+  bool use_pose_filter = false;
+  prediction::PoseFilterParams filter;
   double finger_radius_m = 0.01;      ///< the robot's fingertip radius [m]
   double standoff_m = 0.02;           ///< pre-contact point: this far from the face along its normal [m]
   double travel_speed_mps = 0.08;     ///< to the pre-contact point [m/s]
@@ -136,6 +141,9 @@ class PushTask {
   /// "lost_contact"; empty while running.
   const std::string& end_reason() const { return end_reason_; }
   const PoseTracker& tracker() const { return tracker_; }
+  const prediction::PoseFilter& filter() const { return filter_; }
+  /// The estimate the law runs on (the filter's or the tracker's, PushTaskParams::use_pose_filter).
+  geometry::Pose2 estimate() const { return params_.use_pose_filter ? filter_.estimate() : tracker_.estimate(); }
   const PushCommand& last_command() const { return last_; }
   const std::optional<PushingPoint>& pushing_point() const { return point_; }
   /// The planned path of the current push (Guidance::kPlannedPath; invalid before the touch).
@@ -144,6 +152,10 @@ class PushTask {
   /// Distinct faces (outline edges) the finger pushed on.
   int faces_touched() const;
   double push_time_s() const { return push_time_s_; }
+  /// Whether the last force reading, tare removed, said touch (|f − tare| above touch_force_N).
+  bool touching() const { return touching_; }
+  /// The force sensor's tare, averaged while the finger was surely free [N, W].
+  const Eigen::Vector3d& force_tare_N() const { return tare_N_; }
 
  private:
   void Finish(const std::string& reason, double t_s);
@@ -153,6 +165,11 @@ class PushTask {
   PushTaskParams params_;
   PushController controller_;
   PoseTracker tracker_;
+  prediction::PoseFilter filter_;
+  Eigen::Vector3d force_N_ = Eigen::Vector3d::Zero();  // last force reading, tare removed
+  bool EstimatorReady() const { return params_.use_pose_filter ? filter_.initialized() : tracker_.initialized(); }
+  double FaceOffset() const { return params_.use_pose_filter ? filter_.face_offset() : tracker_.face_offset(); }
+  int EstimatorResets() const { return params_.use_pose_filter ? filter_.reseeds() : tracker_.resets(); }
   TaskPhase phase_ = TaskPhase::kWaitForCamera;
   std::string end_reason_;
   std::optional<PushingPoint> point_;

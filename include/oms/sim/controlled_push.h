@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "oms/control/push_task.h"
@@ -9,6 +10,7 @@
 #include "oms/robot/arm_finger.h"
 #include "oms/sim/jsonl_log.h"
 #include "oms/sim/scenario.h"
+#include "oms/sim/world.h"
 
 namespace oms::sim {
 
@@ -52,6 +54,10 @@ struct ControlledPushRequest {
   /// The arm's options; its seed is replaced by one derived from `seed`, its torque noise by 0 without
   /// sensor_noise.
   robot::ArmFingerOptions arm_options;
+  /// Called after every world step of the real push (not of the own-model planning runs) with the world, the
+  /// readings the step produced and the task: for estimators and monitors that run alongside the controller and
+  /// for metrics (the world's truth is for metrics only).
+  std::function<void(const World&, const Readings&, const control::PushTask&)> observer;
 };
 
 /// Height of the table top in the arm's world frame W (the simulator's z = 0) [m].

@@ -1,0 +1,71 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "oms/geometry/pose2.h"
+#include "oms/mechanics/planar_sliding.h"
+#include "oms/models/box_model.h"
+#include "oms/sim/sensors.h"
+
+namespace oms::prediction {
+
+/// How the model turns the finger's measurements into the object's motion while it pushes.
+enum class PredictionInput {
+  /// Kinematic push (eq. 4.22–4.25): the finger velocity, the believed finger–object friction decides stick or slip.
+  kFingerVelocity,
+  /// The thesis' predictor (eq. 4.28): the direction of the measured force gives the contact velocity n_C = B F_C,
+  /// scaled so that its normal part equals the finger's; the friction coefficient is not used.
+  kFingerForce,
+};
+
+/// The finger's measurements at one robot step, in W (what the robot reports).
+struct FingerInput {
+  double t_s = 0.0;                                ///< time of the reading [s]
+  Eigen::Vector2d p_WF = Eigen::Vector2d::Zero();  ///< fingertip centre [m]
+  Eigen::Vector2d v_WF = Eigen::Vector2d::Zero();  ///< its velocity [m/s]
+  Eigen::Vector2d f_W = Eigen::Vector2d::Zero();   ///< force of the finger on the object, tare removed [N]
+  double radius_m = 0.01;                          ///< fingertip radius [m]
+  bool touching = false;                           ///< the force sensor says the finger touches the object
+};
+
+/// When the predictor counts the finger as pushing (sec. 4.5.2: a force threshold from eq. 4.14 and the distance
+/// to the faces).
+struct PushingTest {
+  /// the finger centre must lie within this of radius + face_offset off the nearest face [m]
+  double touch_window_m = 0.01;
+  /// PredictionInput::kFingerForce: the force must reach this share of the force that slides the object there
+  /// (G(F_C)/m_max² ≥ share², eq. 4.14); below it the finger rests on the object without moving it
+  double force_share = 0.5;
+};
+
+/// The object twist V_WO_O (expressed in O) the planar sliding model `sliding` predicts for an object at `X_WO` with
+/// outline `outline_O`, pushed by the finger `in` with finger–object friction `mu_finger`, the touched face lying
+/// `face_offset_m` outside the believed outline. Returns false (and leaves V untouched) when the finger does not
+/// push: no touch, too far from the faces, moving out of the face, or (force input) too weak a force.
+/// Allocation-free.
+bool PredictPushTwist(const geometry::Polygon& outline_O, const mechanics::PlanarSlidingModel& sliding,
+                      double mu_finger, PredictionInput input, const PushingTest& test, const geometry::Pose2& X_WO,
+                      double face_offset_m, const FingerInput& in, Eigen::Vector3d& V_WO_O);
+
+/// The baseline of seed sec. 4.5.2: "believe the camera, predict in between". Each arriving frame replaces the
+/// estimate (at its arrival: the frame's latency is not compensated, its calibration error not known); between
+/// frames the model integrates the finger's measurements. What the fused estimate (PoseFilter) is measured against.
+class CameraPredictor {
+ public:
+  CameraPredictor(const models::BoxModel& believed, PredictionInput input = PredictionInput::kFingerVelocity,
+                  const PushingTest& test = {});
+  bool initialized() const { return initialized_; }
+  const geometry::Pose2& estimate() const { return X_; }
+  void Propagate(const FingerInput& in);
+  void OnCamera(const sim::CameraReading& frame);
+
+ private:
+  models::BoxModel model_;
+  PredictionInput input_;
+  PushingTest test_;
+  bool initialized_ = false;
+  double t_ = 0.0;
+  geometry::Pose2 X_;
+};
+
+}  // namespace oms::prediction
