@@ -8,6 +8,7 @@
 #include "oms/prediction/push_predictor.h"
 #include "oms/sim/controlled_push.h"
 #include "oms/sim/random.h"
+#include "allocation_counter.h"  // replaces operator new: count heap allocations
 #include "test_util.h"
 
 namespace oms::prediction {
@@ -194,6 +195,23 @@ TEST(PoseFilter, GatesAnOutlierAndReseedsOnAJump) {
   EXPECT_TRUE(second.reseeded);
   EXPECT_EQ(filter.reseeds(), 1);
   EXPECT_NEAR(filter.estimate().y(), moved.y(), 1e-3);
+}
+
+TEST(PoseFilter, StepsAndFramesAllocateNothing) {
+  const models::BoxModel model = IceTea();
+  PoseFilter filter(model);
+  const geometry::Pose2 X0(0.8, -0.2, 0.4);
+  filter.OnCamera(Frame(0.0, X0));
+  const long before = testing::AllocationCount();
+  for (int k = 1; k <= 200; ++k) {
+    const double t = 0.01 * k;
+    const geometry::Pose2 X_t = X0.Translated(X0.RotateToParent(Eigen::Vector2d(0.05 * t, 0.0)));
+    filter.Propagate(CentralPush(model, X_t, t, 0.05, 0.01));
+    if (k % 7 == 0) filter.OnCamera(Frame(t - 0.05, X0.Translated(X0.RotateToParent(Eigen::Vector2d(0.05 * (t - 0.05), 0.0)))));
+  }
+  EXPECT_EQ(testing::AllocationCount() - before, 0);
+  EXPECT_TRUE(filter.pushing());
+  EXPECT_GT(filter.frames_applied(), 20);
 }
 
 TEST(PoseFilter, RejectsBadInputWithAClearMessage) {
