@@ -26,6 +26,7 @@
 #include "oms/models/quasi_static_push.h"
 #include "oms/robot/reach.h"
 #include "oms/sim/controlled_push.h"
+#include "oms/sim/fusion_bench.h"
 #include "oms/sim/jsonl_log.h"
 #include "oms/sim/random.h"
 #include "oms/sim/topple_slide_run.h"
@@ -600,6 +601,49 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
   return j;
 }
 
+// oms bench fusion: the Kalman filter's fused estimate against believing the camera and predicting in between
+json BenchFusion(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
+                 int threads, const std::string& plot_path) {
+  oms::sim::FusionBenchOptions o;
+  o.object = oms::models::ResolveObject(object);
+  o.world = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
+  o.trials = trials;
+  o.seed = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
+  o.mismatch = mismatch;
+  o.threads = threads;
+  const oms::sim::FusionBenchResult r = oms::sim::RunFusionBench(o);
+  json est = json::object();
+  for (const auto& e : r.estimators) {
+    est[e.name] = {{"rms_position_mm", 1e3 * e.rms_position_m},
+                   {"rms_yaw_deg", e.rms_yaw_rad * kDeg},
+                   {"p95_position_mm", 1e3 * e.p95_position_m}};
+  }
+  const auto rms = [&](const char* name) { return est[name]["rms_position_mm"].get<double>(); };
+  json j = {{"bench", "fusion"},
+            {"object", o.object.name},
+            {"world", std::string(oms::sim::TruthKindName(o.world))},
+            {"seed", o.seed},
+            {"trials", trials},
+            {"mismatch", mismatch},
+            {"samples", r.samples},
+            {"estimators", est},
+            {"filter_rms_reduction_vs_camera_predict", 1.0 - rms("filter") / rms("camera_predict")},
+            {"filter_rms_reduction_vs_camera_predict_gated", 1.0 - rms("filter") / rms("camera_predict_gated")},
+            {"plot", plot_path.empty() ? json(nullptr) : json(plot_path)}};
+  if (!plot_path.empty()) {
+    // write next to the target and rename: a failed write never leaves a half plot under the name asked for
+    const std::string tmp = plot_path + ".tmp";
+    {
+      std::ofstream f(tmp);
+      f << oms::sim::FusionTraceSvg(r, "oms bench fusion: " + o.object.name + ", trial 0, " +
+                                           std::string(oms::sim::TruthKindName(o.world)) + " world");
+      if (!f) throw std::runtime_error("cannot write " + tmp);
+    }
+    std::filesystem::rename(tmp, plot_path);
+  }
+  return j;
+}
+
 // oms slide / oms topple: the planned height executed in a world (mujoco by default)
 json ToppleSlide(const std::string& object, oms::mechanics::PushMode mode, double distance, const std::string& world,
                  long long seed, const std::string& log_path) {
@@ -715,9 +759,9 @@ int main(int argc, char** argv) {
 
   auto* bench = app.add_subcommand("bench", "figures: compare the simulator's truths on standard pushes");
   std::string bench_what;
-  bench->add_option("WHAT", bench_what, "what to measure: truths or control")
+  bench->add_option("WHAT", bench_what, "what to measure: truths, control, or fusion (the fused estimate vs believing the camera)")
       ->required()
-      ->check(CLI::IsMember({"truths", "control"}));
+      ->check(CLI::IsMember({"truths", "control", "fusion"}));
   std::string bench_object = "ice-tea", bench_world;
   int bench_trials = 100, bench_threads = 0, bench_pokes = 0;
   long long bench_seed = -1;
@@ -740,6 +784,8 @@ int main(int argc, char** argv) {
   std::string bench_estimator = "tracker";
   bench->add_option("--estimator", bench_estimator, "control: the pose estimate the law runs on: tracker or filter")
       ->check(CLI::IsMember({"tracker", "filter"}));
+  std::string bench_plot;
+  bench->add_option("--plot", bench_plot, "fusion: write trial 0's position error over time as an SVG plot to this file");
   bench->add_flag("--json", as_json, "print one JSON object");
 
   std::string ts_world, ts_log;
@@ -796,7 +842,9 @@ int main(int argc, char** argv) {
     } else if (*demo) {
       out = Demo();
     } else if (*bench) {
-      out = bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
+      out = bench_what == "fusion" ? BenchFusion(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
+                                                 bench_threads, bench_plot)
+          : bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                    bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
                                                    bench_estimator)
                                     : BenchTruths();

@@ -31,8 +31,9 @@ bool PredictPushTwist(const geometry::Polygon& outline_O, const mechanics::Plana
   return true;
 }
 
-CameraPredictor::CameraPredictor(const models::BoxModel& believed, PredictionInput input, const PushingTest& test)
-    : model_(believed), input_(input), test_(test) {}
+CameraPredictor::CameraPredictor(const models::BoxModel& believed, PredictionInput input, const PushingTest& test,
+                                 double gate_position_m, double gate_yaw_rad)
+    : model_(believed), input_(input), test_(test), gate_position_m_(gate_position_m), gate_yaw_rad_(gate_yaw_rad) {}
 
 void CameraPredictor::Propagate(const FingerInput& in) {
   const double dt = in.t_s - t_;
@@ -48,6 +49,12 @@ void CameraPredictor::Propagate(const FingerInput& in) {
 
 void CameraPredictor::OnCamera(const sim::CameraReading& frame) {
   if (!frame.X_WO.vector().allFinite()) return;
+  if (initialized_ && ((frame.X_WO.translation() - X_.translation()).norm() > gate_position_m_ ||
+                       std::abs(geometry::WrapAngle(frame.X_WO.theta() - X_.theta())) > gate_yaw_rad_)) {
+    // three in a row: the prediction, not the camera, is off; believe the camera again
+    if (++gated_in_a_row_ < 3) return;
+  }
+  gated_in_a_row_ = 0;
   X_ = frame.X_WO;
   initialized_ = true;
 }

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "oms/geometry/pose2.h"
@@ -52,8 +54,10 @@ bool PredictPushTwist(const geometry::Polygon& outline_O, const mechanics::Plana
 /// frames the model integrates the finger's measurements. What the fused estimate (PoseFilter) is measured against.
 class CameraPredictor {
  public:
+  /// `gate_position_m`, `gate_yaw_rad`: frames farther than these from the prediction are ignored unless three come
+  /// in a row (infinite: every frame is believed, as in the seed).
   CameraPredictor(const models::BoxModel& believed, PredictionInput input = PredictionInput::kFingerVelocity,
-                  const PushingTest& test = {});
+                  const PushingTest& test = {}, double gate_position_m = INFINITY, double gate_yaw_rad = INFINITY);
   bool initialized() const { return initialized_; }
   const geometry::Pose2& estimate() const { return X_; }
   void Propagate(const FingerInput& in);
@@ -63,6 +67,8 @@ class CameraPredictor {
   models::BoxModel model_;
   PredictionInput input_;
   PushingTest test_;
+  double gate_position_m_, gate_yaw_rad_;
+  int gated_in_a_row_ = 0;
   bool initialized_ = false;
   double t_ = 0.0;
   geometry::Pose2 X_;
