@@ -15,13 +15,14 @@
 namespace oms::sim {
 namespace {
 
-constexpr int kEstimators = 4;
-constexpr const char* kNames[kEstimators] = {"filter", "camera_predict", "camera_predict_gated", "tracker"};
+constexpr int kEstimators = 5;
+constexpr const char* kNames[kEstimators] = {"filter", "camera_predict", "camera_predict_gated", "tracker",
+                                             "filter_force_input"};
 constexpr std::uint64_t kFusionTrialStream = 0x667573696f6e0000ULL;  // "fusion"
 
 struct TrialErrors {
   std::vector<double> sq_pos[kEstimators];
-  double sq_yaw[kEstimators] = {0, 0, 0, 0};
+  double sq_yaw[kEstimators] = {};
   std::vector<double> trace_t;
   std::vector<double> trace[kEstimators];
 };
@@ -49,6 +50,9 @@ TrialErrors RunTrial(const FusionBenchOptions& o, int k) {
   ControlledPushRequest q = Trial(o, k);
   const models::BoxModel believed(q.believed);
   prediction::PoseFilter filter(believed);
+  prediction::PoseFilterParams force_params;
+  force_params.input = prediction::PredictionInput::kFingerForce;
+  prediction::PoseFilter filter_force(believed, force_params);
   prediction::CameraPredictor camera(believed);
   prediction::CameraPredictor gated(believed, prediction::PredictionInput::kFingerVelocity, {}, 0.012, 0.12);
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
@@ -58,6 +62,7 @@ TrialErrors RunTrial(const FusionBenchOptions& o, int k) {
     if (r.force) f = r.force->f_W - task.force_tare_N();
     if (r.camera) {
       filter.OnCamera(*r.camera);
+      filter_force.OnCamera(*r.camera);
       camera.OnCamera(*r.camera);
       gated.OnCamera(*r.camera);
     }
@@ -70,13 +75,14 @@ TrialErrors RunTrial(const FusionBenchOptions& o, int k) {
     in.radius_m = q.task.finger_radius_m;
     in.touching = task.touching();
     filter.Propagate(in);
+    filter_force.Propagate(in);
     camera.Propagate(in);
     gated.Propagate(in);
     if (task.phase() != control::TaskPhase::kPush || !filter.initialized() || !camera.initialized()) return;
     if (push_start < 0.0) push_start = world.time();
     const geometry::Pose2& X = world.truth().X_WO;
     const geometry::Pose2 est[kEstimators] = {filter.estimate(), camera.estimate(), gated.estimate(),
-                                              task.tracker().estimate()};
+                                              task.tracker().estimate(), filter_force.estimate()};
     if (k == 0) e.trace_t.push_back(world.time() - push_start);
     for (int i = 0; i < kEstimators; ++i) {
       const double dp = (est[i].translation() - X.translation()).norm();
@@ -142,7 +148,7 @@ FusionBenchResult RunFusionBench(const FusionBenchOptions& o) {
 
 std::string FusionTraceSvg(const FusionBenchResult& r, const std::string& title) {
   constexpr double kW = 800, kH = 420, kL = 70, kR = 190, kT = 40, kB = 50;
-  const char* colours[kEstimators] = {"#1f77b4", "#d62728", "#ff7f0e", "#2ca02c"};
+  const char* colours[kEstimators] = {"#1f77b4", "#d62728", "#ff7f0e", "#2ca02c", "#9467bd"};
   const double t_max = r.trace_t_s.empty() ? 1.0 : std::max(1e-3, r.trace_t_s.back());
   // the error axis: the 99th percentile of every line, so a few outlier spikes do not flatten the rest
   std::vector<double> all;

@@ -32,7 +32,9 @@ struct EstimatorError {
 /// The estimators compared: `filter` (prediction::PoseFilter, Kalman fusion of camera, touch and model, latency
 /// compensated), `camera_predict` (seed sec. 4.5.2: believe each arriving frame, predict with the model in between),
 /// `camera_predict_gated` (the same, frames more than 12 mm / 7° from the prediction ignored: the baseline without
-/// the camera's outliers), `tracker` (control::PoseTracker, the controller's complementary filter).
+/// the camera's outliers), `tracker` (control::PoseTracker, the controller's complementary filter),
+/// `filter_force_input` (the filter predicting from the measured force direction, eq. 4.28, instead of the finger's
+/// velocity and the believed friction).
 struct FusionBenchResult {
   std::vector<EstimatorError> estimators;
   long samples = 0;  ///< finger steps compared

@@ -1,0 +1,260 @@
+// `oms predict LOG...`: replays recorded pushes (MIT push dataset HDF5 files) through the quasi-static model and
+// compares the predicted with the measured object path (docs/replay.md).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "oms/geometry/polygon.h"
+#include "oms/prediction/mit_push_file.h"
+#include "oms/prediction/push_replay.h"
+
+namespace {
+
+using nlohmann::json;
+using oms::prediction::FileReplay;
+using oms::prediction::PushReplayParams;
+using oms::prediction::PushReplayResult;
+using oms::prediction::ReplaySummary;
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+// outlines by shape name from a shapes.json: {"name": [[x, y], ...], ...} in metres, object frame
+std::map<std::string, oms::geometry::Polygon> LoadShapes(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the shapes file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!j.is_object()) throw std::runtime_error(path + ": expected an object {shape: [[x, y], ...]}");
+  std::map<std::string, oms::geometry::Polygon> out;
+  for (const auto& [name, list] : j.items()) {
+    try {
+      std::vector<Eigen::Vector2d> vertices;
+      for (const auto& v : list) vertices.emplace_back(v.at(0).get<double>(), v.at(1).get<double>());
+      out.emplace(name, oms::geometry::Polygon(std::move(vertices)));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path + ": shape '" + name + "': " + e.what());
+    }
+  }
+  return out;
+}
+
+// --shapes, else <dir>/shapes.json, else <dir>/../shapes.json (the dataset keeps it beside the surface folders)
+std::optional<std::string> ShapesFileFor(const std::string& log, const std::string& flag) {
+  if (!flag.empty()) return flag;
+  const std::filesystem::path dir = std::filesystem::absolute(log).parent_path();
+  for (const auto& candidate : {dir / "shapes.json", dir.parent_path() / "shapes.json"}) {
+    if (std::filesystem::is_regular_file(candidate)) return candidate.lexically_normal().string();
+  }
+  return std::nullopt;
+}
+
+json SummaryJson(const ReplaySummary& s) {
+  return {{"count", s.count},
+          {"mean_final_error_mm", s.mean_final_error_mm},
+          {"median_final_error_mm", s.median_final_error_mm},
+          {"mean_final_error_deg", s.mean_final_error_deg},
+          {"median_final_error_deg", s.median_final_error_deg},
+          {"mean_measured_displacement_mm", s.mean_measured_displacement_mm},
+          {"mean_measured_rotation_deg", s.mean_measured_rotation_deg}};
+}
+
+json PoseJson(const oms::geometry::Pose2& X) {
+  return {{"x_m", X.x()}, {"y_m", X.y()}, {"yaw_deg", X.theta() * kDeg}};
+}
+
+json ResultJson(const PushReplayResult& r) {
+  json j = SummaryJson(oms::prediction::Summarize({r}));
+  j.erase("count");
+  j["final_error_mm"] = r.final_error_m * 1e3;
+  j["final_error_deg"] = r.final_error_rad * kDeg;
+  j["measured_displacement_mm"] = r.measured_displacement_m * 1e3;
+  j["measured_rotation_deg"] = r.measured_rotation_rad * kDeg;
+  j["predicted_displacement_mm"] = r.predicted_displacement_m * 1e3;
+  j["predicted_rotation_deg"] = r.predicted_rotation_rad * kDeg;
+  j["initial_gap_mm"] = r.initial_gap_m * 1e3;
+  j["duration_s"] = r.t_end_s - r.t_start_s;
+  j["pusher_path_mm"] = r.pusher_path_m * 1e3;
+  j["steps"] = r.steps;
+  j["pushing_steps"] = r.pushing_steps;
+  j["slip_fraction"] = r.pushing_steps > 0 ? static_cast<double>(r.slipping_steps) / r.pushing_steps : 0.0;
+  j["unconverged_steps"] = r.unconverged_steps;
+  j["start_pose"] = PoseJson(r.X_WO_start);
+  j["predicted_final_pose"] = PoseJson(r.X_WO_predicted);
+  j["measured_final_pose"] = PoseJson(r.X_WO_measured);
+  return j;
+}
+
+// the aggregate over `results` at the top of `out`, and one summary per shape under "shapes"
+void AddSummaries(json& out, const std::vector<std::string>& shapes, const std::vector<PushReplayResult>& results) {
+  out.update(SummaryJson(oms::prediction::Summarize(results)));
+  std::map<std::string, std::vector<PushReplayResult>> by_shape;
+  for (std::size_t i = 0; i < results.size(); ++i) by_shape[shapes[i]].push_back(results[i]);
+  json per_shape = json::object();
+  for (const auto& [name, list] : by_shape) per_shape[name] = SummaryJson(oms::prediction::Summarize(list));
+  out["shapes"] = per_shape;
+}
+
+struct PredictOptions {
+  std::vector<std::string> logs;
+  std::string shapes;
+  std::string limit_surface = "exact";
+  std::optional<double> mu_finger;         // unset: the calibrated value of the chosen limit surface
+  std::optional<double> mu_finger_static;  // unset: equal to mu_finger
+  int grid_cells = PushReplayParams{}.grid_cells;
+  double max_step_mm = PushReplayParams{}.max_step_m * 1e3;
+  bool calibrate = false;
+};
+
+std::vector<double> CalibrationGrid() {
+  // μ_finger from 0 to 0.6 in steps of 0.025: spans the dataset paper's 0.25 with room either side
+  std::vector<double> grid;
+  for (int i = 0; i <= 24; ++i) grid.push_back(0.025 * i);
+  return grid;
+}
+
+json RunPredict(const PredictOptions& o) {
+  PushReplayParams params;
+  params.limit_surface = oms::prediction::ParseLimitSurfaceKind(o.limit_surface);
+  params.mu_finger = o.mu_finger.value_or(oms::prediction::CalibratedMuFinger(params.limit_surface));
+  params.mu_finger_static = o.mu_finger_static.value_or(params.mu_finger);
+  params.grid_cells = o.grid_cells;
+  params.max_step_m = o.max_step_mm * 1e-3;
+  params.min_step_m = std::min(params.min_step_m, params.max_step_m);
+  params.Validate();
+
+  // each file: its shapes file (loaded once per path; a bad one fails only the files that need it), then the replay
+  std::map<std::string, std::map<std::string, oms::geometry::Polygon>> shape_files;
+  std::map<std::string, std::string> shape_file_errors;
+  std::vector<FileReplay> replays;
+  std::vector<oms::prediction::PushRecording> recordings;  // kept for --calibrate
+  std::vector<std::size_t> recording_of;                   // replay index → recording index
+  for (const std::string& log : o.logs) {
+    FileReplay f;
+    f.path = log;
+    const std::optional<std::string> shapes_path = ShapesFileFor(log, o.shapes);
+    if (!shapes_path) {
+      f.error = log + ": no shapes.json in its directory or the one above (use --shapes FILE)";
+      replays.push_back(std::move(f));
+      continue;
+    }
+    if (!shape_files.contains(*shapes_path) && !shape_file_errors.contains(*shapes_path)) {
+      try {
+        shape_files.emplace(*shapes_path, LoadShapes(*shapes_path));
+      } catch (const std::exception& e) {
+        shape_file_errors.emplace(*shapes_path, e.what());
+      }
+    }
+    if (const auto bad = shape_file_errors.find(*shapes_path); bad != shape_file_errors.end()) {
+      f.error = log + ": " + bad->second;
+      replays.push_back(std::move(f));
+      continue;
+    }
+    f = oms::prediction::ReplayMitFile(log, shape_files.at(*shapes_path), params);
+    if (f.result && o.calibrate) {
+      // the file was just read successfully; read it again for the calibration's own replays
+      recordings.push_back(
+          oms::prediction::RecordingFromMitFile(oms::prediction::ReadMitPushFile(log)));
+      recording_of.push_back(replays.size());
+    }
+    replays.push_back(std::move(f));
+  }
+
+  json files = json::array();
+  std::vector<PushReplayResult> results;
+  std::vector<std::string> shapes;
+  for (const FileReplay& f : replays) {
+    json j = {{"path", f.path}};
+    if (!f.shape.empty()) j["shape"] = f.shape;
+    if (f.result) {
+      j.update(ResultJson(*f.result));
+      j["dropped_samples"] = f.dropped_samples;
+      results.push_back(*f.result);
+      shapes.push_back(f.shape);
+    } else {
+      j["error"] = f.error;
+    }
+    files.push_back(j);
+  }
+  if (results.empty()) {
+    const std::string first = replays.empty() ? std::string("no input") : replays.front().error;
+    throw std::runtime_error("predict: none of the " + std::to_string(replays.size()) +
+                             " files could be evaluated; first error: " + first);
+  }
+
+  json out = {{"limit_surface", oms::prediction::ToString(params.limit_surface)},
+              {"mu_finger", params.mu_finger},
+              {"mu_finger_static", params.mu_finger_static},
+              {"pusher_radius_m", params.pusher_radius_m},
+              {"grid_cells", params.grid_cells},
+              {"max_step_mm", params.max_step_m * 1e3},
+              {"files_evaluated", static_cast<int>(results.size())},
+              {"files_failed", static_cast<int>(replays.size() - results.size())}};
+  AddSummaries(out, shapes, results);
+  out["files"] = files;
+
+  if (o.calibrate) {
+    // grid search of μ_finger on all evaluated files, and leave-one-out: each file predicted at the μ chosen on
+    // the others (docs/replay.md)
+    std::vector<oms::prediction::ReplayCase> cases;
+    std::vector<std::string> case_shapes;
+    for (std::size_t i = 0; i < recordings.size(); ++i) {
+      const FileReplay& f = replays[recording_of[i]];
+      const std::string shapes_path = *ShapesFileFor(f.path, o.shapes);
+      cases.push_back({f.path, f.shape, &shape_files.at(shapes_path).at(f.shape), &recordings[i]});
+      case_shapes.push_back(f.shape);
+    }
+    const oms::prediction::MuCalibration cal =
+        oms::prediction::CalibrateMuFinger(cases, CalibrationGrid(), params);
+    json c = {{"objective", "mean over files of final_error_mm + final_error_deg"},
+              {"mu_grid", cal.mu_grid},
+              {"objective_per_mu", cal.objective},
+              {"mu_best", cal.mu_best}};
+    json at_best = json::object();
+    AddSummaries(at_best, case_shapes, cal.best_results);
+    c["at_mu_best"] = at_best;
+    json loo = {{"mu_per_file", cal.loo_mu}};
+    AddSummaries(loo, case_shapes, cal.loo_results);
+    c["leave_one_out"] = loo;
+    out["calibration"] = c;
+  }
+  return out;
+}
+
+const bool registered = oms::cli::RegisterCommand([](CLI::App& app, bool& as_json) {
+  auto options = std::make_shared<PredictOptions>();
+  auto* cmd = app.add_subcommand("predict", "replay recorded pushes (MIT push dataset HDF5) through the quasi-static "
+                                            "model and compare with the measured object path");
+  cmd->add_option("LOG", options->logs, "recorded push files (.h5)")->required();
+  cmd->add_option("--shapes", options->shapes,
+                  "outlines by shape name (default: shapes.json in the file's directory, else its parent)");
+  cmd->add_option("--limit-surface", options->limit_surface, "exact (integrated) or ellipsoid")
+      ->check(CLI::IsMember({"exact", "ellipsoid"}));
+  cmd->add_option("--mu-finger", options->mu_finger, 
+                  "pusher-object friction coefficient (default: calibrated, 0.225 exact, 0.275 ellipsoid)");
+  cmd->add_option("--mu-finger-static", options->mu_finger_static,
+                  "static pusher-object coefficient >= --mu-finger (default: equal to it)");
+  cmd->add_option("--grid", options->grid_cells, "pressure grid cells per axis (exact limit surface)");
+  cmd->add_option("--max-step-mm", options->max_step_mm, "longest replay step of the pusher path [mm]");
+  cmd->add_flag("--calibrate", options->calibrate,
+                "also grid-search mu_finger on these files and report leave-one-out errors");
+  cmd->add_flag("--json", as_json, "print one JSON object");
+  return std::pair<CLI::App*, oms::cli::CommandRunner>(cmd, [options] { return RunPredict(*options); });
+});
+
+}  // namespace

@@ -1,0 +1,133 @@
+#include "oms/prediction/mit_push_file.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include <hdf5.h>
+
+namespace oms::prediction {
+namespace {
+
+// an HDF5 identifier closed by its own close function when the owner leaves scope (every exit path)
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+// the HDF5 library prints a stack of diagnostics to stderr on every failed call unless told not to; the CLI's
+// contract is one error line, so the automatic printer is switched off (process-wide, idempotent)
+void SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error(path + ": " + what);
+}
+
+RecordedStream ReadStream(hid_t file, const std::string& path, const char* name) {
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) Fail(path, std::string("no dataset '") + name + "'");
+  const Handle dataset(H5Dopen2(file, name, H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) Fail(path, std::string("cannot open dataset '") + name + "' (file truncated or corrupt?)");
+  const Handle space(H5Dget_space(dataset.get()), H5Sclose);
+  if (!space.valid()) {
+    Fail(path, std::string("cannot read the shape of dataset '") + name + "' (file truncated or corrupt?)");
+  }
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank != 2) Fail(path, std::string("dataset '") + name + "' has rank " + std::to_string(rank) + ", expected 2");
+  hsize_t dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+  if (dims[1] != 4) {
+    Fail(path, std::string("dataset '") + name + "' has " + std::to_string(dims[1]) + " columns, expected 4");
+  }
+  const Handle type(H5Dget_type(dataset.get()), H5Tclose);
+  if (!type.valid() || (H5Tget_class(type.get()) != H5T_FLOAT && H5Tget_class(type.get()) != H5T_INTEGER)) {
+    Fail(path, std::string("dataset '") + name + "' does not hold numbers");
+  }
+  RecordedStream out(static_cast<Eigen::Index>(dims[0]), 4);
+  // the library converts any stored numeric type to native doubles; a truncated file fails here
+  if (dims[0] > 0 &&
+      H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+    Fail(path, std::string("cannot read dataset '") + name + "' (file truncated or corrupt?)");
+  }
+  return out;
+}
+
+void WriteStream(hid_t file, const std::string& path, const char* name, const RecordedStream& s) {
+  const hsize_t dims[2] = {static_cast<hsize_t>(s.rows()), 4};
+  const Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+  if (!space.valid()) Fail(path, std::string("cannot create the dataspace of '") + name + "'");
+  const Handle dataset(
+      H5Dcreate2(file, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) Fail(path, std::string("cannot create dataset '") + name + "'");
+  if (s.rows() > 0 && H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0) {
+    Fail(path, std::string("cannot write dataset '") + name + "'");
+  }
+}
+
+}  // namespace
+
+MitPushFile ReadMitPushFile(const std::string& path) {
+  SilenceHdf5();
+  // H5Fis_hdf5 tells "not HDF5" (or missing) apart from "HDF5 but damaged" for a clearer message
+  const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+  if (is_hdf5 < 0) Fail(path, "cannot open the file (missing or unreadable)");
+  if (is_hdf5 == 0) Fail(path, "not an HDF5 file");
+  const Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) Fail(path, "cannot open as HDF5 (file truncated or corrupt?)");
+  MitPushFile out;
+  out.tip_pose = ReadStream(file.get(), path, "tip_pose");
+  out.object_pose = ReadStream(file.get(), path, "object_pose");
+  // the force stream is not needed for a kinematic replay: read it when present, never require it
+  if (H5Lexists(file.get(), "ft_wrench", H5P_DEFAULT) > 0) out.ft_wrench = ReadStream(file.get(), path, "ft_wrench");
+  return out;
+}
+
+void WriteMitPushFile(const std::string& path, const MitPushFile& data) {
+  SilenceHdf5();
+  const Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) Fail(path, "cannot create the file");
+  WriteStream(file.get(), path, "tip_pose", data.tip_pose);
+  WriteStream(file.get(), path, "object_pose", data.object_pose);
+  if (data.ft_wrench.rows() > 0) WriteStream(file.get(), path, "ft_wrench", data.ft_wrench);
+  if (H5Fflush(file.get(), H5F_SCOPE_LOCAL) < 0) Fail(path, "cannot flush the file");
+}
+
+CleanedStream CleanStream(const RecordedStream& stream, const std::string& what, double max_dropped_fraction,
+                          int min_rows) {
+  CleanedStream out;
+  out.rows.resize(stream.rows(), 4);
+  Eigen::Index kept = 0;
+  Eigen::Index first_bad = -1;
+  for (Eigen::Index i = 0; i < stream.rows(); ++i) {
+    const bool finite = stream.row(i).allFinite();
+    const bool in_order = kept == 0 || stream(i, 0) > out.rows(kept - 1, 0);
+    if (finite && in_order) {
+      out.rows.row(kept++) = stream.row(i);
+      continue;
+    }
+    if (first_bad < 0) first_bad = i;
+    ++(finite ? out.dropped_out_of_order : out.dropped_nonfinite);
+  }
+  out.rows.conservativeResize(kept, 4);
+  const Eigen::Index dropped = stream.rows() - kept;
+  if (kept < min_rows || static_cast<double>(dropped) > max_dropped_fraction * static_cast<double>(stream.rows())) {
+    std::ostringstream s;
+    s << what << ": " << dropped << " of " << stream.rows() << " rows unusable (" << out.dropped_nonfinite
+      << " non-finite, " << out.dropped_out_of_order << " out of time order";
+    if (first_bad >= 0) s << ", first at row " << first_bad;
+    s << "), " << kept << " left";
+    throw std::invalid_argument(s.str());
+  }
+  return out;
+}
+
+}  // namespace oms::prediction

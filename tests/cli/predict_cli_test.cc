@@ -1,0 +1,96 @@
+// `oms predict` as users script it: the contract fields, per-file errors, and the exit status.
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+const std::string kData = "/work/shared/data/mit-push";
+
+struct CliRun {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string Scratch(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("oms_predict_cli_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+CliRun Oms(const std::string& args) {
+  const std::string err_file = Scratch("stderr.txt");
+  const std::string cmd = std::string(OMS_CLI) + " " + args + " 2>" + err_file;
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(pipe);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+TEST(predict_cli, ReplaysRealFilesAndReportsABrokenOneWithoutFailing) {
+  const std::string good = kData + "/abs/motion_surface=abs_shape=rect1_a=0_v=75_i=2.000_s=0.800_t=0.698.h5";
+  const std::string good2 = kData + "/abs/motion_surface=abs_shape=hex_a=0_v=50_i=4.000_s=0.700_t=0.349.h5";
+  if (!std::filesystem::exists(good) || !std::filesystem::exists(good2)) GTEST_SKIP() << "no MIT push sample";
+  const std::string broken = Scratch("motion_surface=abs_shape=rect1_broken.h5");
+  std::ofstream(broken) << "garbage";
+  const CliRun r = Oms("predict " + Quote(good) + " " + Quote(broken) + " " + Quote(good2) + " --shapes " +
+                       Quote(kData + "/shapes.json") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const json j = json::parse(r.out);
+  for (const char* k : {"mean_final_error_mm", "mean_final_error_deg", "median_final_error_mm",
+                        "median_final_error_deg", "mean_measured_displacement_mm", "mean_measured_rotation_deg"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_TRUE(j["shapes"]["rect1"].contains(k)) << k;
+    EXPECT_TRUE(j["files"][0].contains(k)) << k;
+  }
+  EXPECT_EQ(j["files_evaluated"], 2);
+  EXPECT_EQ(j["files_failed"], 1);
+  EXPECT_EQ(j["shapes"]["rect1"]["count"], 1);
+  EXPECT_EQ(j["shapes"]["hex"]["count"], 1);
+  EXPECT_THAT(j["files"][1]["error"].get<std::string>(), HasSubstr("not an HDF5 file"));
+  EXPECT_LT(j["files"][0]["final_error_mm"].get<double>(), 2.0);
+  EXPECT_NEAR(j["files"][0]["measured_displacement_mm"].get<double>(), 40.7, 0.5);
+  // the default shapes file is found beside the data's directory: same answer without --shapes
+  const CliRun d = Oms("predict " + Quote(good) + " --json");
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_DOUBLE_EQ(json::parse(d.out)["mean_final_error_mm"].get<double>(),
+                   j["files"][0]["final_error_mm"].get<double>());
+}
+
+TEST(predict_cli, NoEvaluableFileIsOneErrorLineAndExitOne) {
+  const std::string broken = Scratch("motion_surface=abs_shape=rect1_only.h5");
+  std::ofstream(broken) << "garbage";
+  std::ofstream(Scratch("shapes.json")) << R"({"rect1": [[-0.045, -0.045], [0.045, -0.045], [0.045, 0.045], [-0.045, 0.045]]})";
+  const CliRun r = Oms("predict " + Quote(broken) + " --json");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out, "");
+  EXPECT_THAT(r.err, HasSubstr("none of the 1 files could be evaluated"));
+  EXPECT_THAT(r.err, HasSubstr("not an HDF5 file"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+}  // namespace
