@@ -101,7 +101,9 @@ void World::ApplyPerturbations(double t_start, double t_end) {
 const Readings& World::Step(const Eigen::Vector3d& v_cmd_W) {
   const double dt = scenario_.dt_s;
   const double t0 = time();
-  ApplyPerturbations(t0, t0 + dt);
+  // the step's end as the next step's start is computed (k·dt), not t0 + dt: the two can differ in the last bit, and
+  // an event on the grid would then fall in two steps (a 10 mm poke applied twice)
+  ApplyPerturbations(t0, static_cast<double>(step_ + 1) * dt);
   // the finger moves, the truth responds, then the clock advances and the sensors sample the new state
   const FingerState moving = finger_.Step(v_cmd_W, dt);
   truth_->Step(moving, dt);

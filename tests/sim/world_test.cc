@@ -93,6 +93,22 @@ TEST(World, DisplacementPerturbationMovesTheObjectAtItsTime) {
   EXPECT_NEAR(r.final_pose.theta(), 0.1, 1e-12);
 }
 
+TEST(World, ADisplacementOnTheStepGridIsAppliedOnce) {
+  // t0 + dt and the next step's t0 = (k + 1)·dt must be the same number, else a time on the grid falls in two steps
+  Scenario s = Example("push_ellipsoid");
+  s.duration_s = 1.0;
+  s.waypoints = {{s.finger_start_W, 0.01}};
+  s.perturbations.clear();
+  for (int k = 1; k <= 900; ++k) {
+    Perturbation p;
+    p.t_s = k * s.dt_s;  // exactly on the grid (k·dt, the world's own clock)
+    p.d_W = {1e-5, 0.0};
+    s.perturbations.push_back(p);
+  }
+  const RunSummary r = RunScripted(s);
+  EXPECT_NEAR(r.final_pose.x(), 0.6 + 900 * 1e-5, 1e-12);
+}
+
 TEST(World, ControlledScenarioCannotRunScripted) {
   Scenario s = Example("push_ellipsoid");
   s.waypoints.clear();
