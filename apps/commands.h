@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -28,5 +29,10 @@ inline bool RegisterCommand(CommandFactory factory) {
   Commands().push_back(std::move(factory));
   return true;
 }
+
+/// `oms bench monitor` (apps/monitor_command.cc): the perturbation monitor's benchmark as JSON; `object` empty:
+/// every catalog object.
+nlohmann::json BenchMonitor(const std::string& object, int trials, long long seed, int threads, double mismatch,
+                            int perturbations);
 
 }  // namespace oms::cli

@@ -759,9 +759,9 @@ int main(int argc, char** argv) {
 
   auto* bench = app.add_subcommand("bench", "figures: compare the simulator's truths on standard pushes");
   std::string bench_what;
-  bench->add_option("WHAT", bench_what, "what to measure: truths, control, or fusion (the fused estimate vs believing the camera)")
+  bench->add_option("WHAT", bench_what, "what to measure: truths, control, fusion (the fused estimate vs believing the camera), or monitor (perturbation detection)")
       ->required()
-      ->check(CLI::IsMember({"truths", "control", "fusion"}));
+      ->check(CLI::IsMember({"truths", "control", "fusion", "monitor"}));
   std::string bench_object = "ice-tea", bench_world;
   int bench_trials = 100, bench_threads = 0, bench_pokes = 0;
   long long bench_seed = -1;
@@ -842,7 +842,12 @@ int main(int argc, char** argv) {
     } else if (*demo) {
       out = Demo();
     } else if (*bench) {
-      out = bench_what == "fusion" ? BenchFusion(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
+      // monitor: every catalog object unless --object names one; 3 perturbations per perturbed push
+      const bool object_given = bench->get_option("--object")->count() > 0;
+      out = bench_what == "monitor"
+                ? oms::cli::BenchMonitor(object_given ? bench_object : "", bench_trials,
+                                         bench_seed >= 0 ? bench_seed : 1, bench_threads, bench_mismatch, 3)
+          : bench_what == "fusion" ? BenchFusion(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                  bench_threads, bench_plot)
           : bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                    bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
