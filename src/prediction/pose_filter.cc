@@ -95,8 +95,27 @@ PoseFilter::PoseFilter(const models::BoxModel& believed, const PoseFilterParams&
 
 bool PoseFilter::PredictTwist(const mechanics::PlanarSlidingModel& sliding, double mu, const Vec3& pose,
                               const FingerInput& in, Vec3& V) const {
-  return PredictPushTwist(model_.support_O(), sliding, mu, params_.input, params_.pushing_test(),
+  PushingTest test = params_.pushing_test();
+  test.touch_window_m = touch_window_m_;
+  return PredictPushTwist(model_.support_O(), sliding, mu, params_.input, test,
                           geometry::Pose2(pose.x(), pose.y(), pose.z()), x_(6), in, V);
+}
+
+double PoseFilter::TouchWindow(const FingerInput& in) const {
+  // the force sensor says the finger touches the object: which face is the question, not whether. The finger's gap
+  // to the believed face may be off by what the estimate does not know (pose, the face's offset δ): accept it within
+  // three of its standard deviations, and never less than touch_window_m
+  if (!in.touching) return params_.touch_window_m;
+  const Touch touch = FindTouch(model_.support_O(), x_.head<3>(), in.p_WF);
+  const Eigen::Vector2d n_W = Rot(x_(2)) * touch.bp.normal;
+  const Eigen::Vector2d arm = in.p_WF - x_.head<2>();
+  Eigen::Matrix<double, 1, kStateSize> H = Eigen::Matrix<double, 1, kStateSize>::Zero();
+  H(0) = -n_W.x();
+  H(1) = -n_W.y();
+  H(2) = -n_W.dot(Perp(arm));
+  H(6) = -1.0;
+  const double S = H * P_ * H.transpose() + params_.touch_std_m * params_.touch_std_m;
+  return std::max(params_.touch_window_m, 3.0 * std::sqrt(std::max(S, 0.0)));
 }
 
 Mat3 PoseFilter::Advance(const FingerInput& in) {
@@ -108,13 +127,14 @@ Mat3 PoseFilter::Advance(const FingerInput& in) {
   const mechanics::PlanarSlidingModel& sliding = model_.sliding();
   const double mu = model_.params().mu_finger.mu_kinetic;
   Vec3 V;
+  touch_window_m_ = TouchWindow(in);
   pushing_ = PredictTwist(sliding, mu, pose, in, V);
   Covariance Q = Covariance::Zero();
   if (pushing_) {
     const Vec3 moved = Moved(pose, V, dt);
     // Jacobian of the step by forward differences: the contact point, its normal and the slip all depend on the pose
     Mat3 F;
-    constexpr double kH = 1e-7;
+    constexpr double kH = 1e-5;
     for (int i = 0; i < 3; ++i) {
       Vec3 p = pose;
       p(i) += kH;
@@ -156,7 +176,7 @@ Mat3 PoseFilter::Advance(const FingerInput& in) {
     const Touch touch = FindTouch(model_.support_O(), x_.head<3>(), in.p_WF);
     const bool on_face = touch.bp.edge_param > 0.0 && touch.bp.edge_param < 1.0;
     const double gap = touch.signed_distance - in.radius_m - x_(6);
-    if (on_face && std::abs(gap) < params_.touch_window_m) {
+    if (on_face && std::abs(gap) < touch_window_m_) {
       if (touch.bp.edge != touched_edge_) {
         // another face: its offset is unknown again
         touched_edge_ = touch.bp.edge;
@@ -322,9 +342,9 @@ CameraInnovation PoseFilter::OnCamera(const sim::CameraReading& frame) {
   } else {
     consecutive_gated_ = 0;
     const Eigen::Matrix<double, kStateSize, 3> K = PHt * S_ldlt.solve(Mat3::Identity());
+    P_ -= K * PHt.transpose();
     x_ += K * nu;
     x_(2) = geometry::WrapAngle(x_(2));
-    P_ -= K * PHt.transpose();
     P_ = 0.5 * (P_ + P_.transpose());
     out.applied = true;
     out.A = Mat3::Identity() - K.topRows<3>() * out.H;

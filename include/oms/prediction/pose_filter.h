@@ -28,8 +28,11 @@ struct PoseFilterParams {
   /// unmodelled motion (the limit surface's true shape, table friction variation): relative std of the predicted
   /// twist, per component
   double model_error = 0.15;
-  /// the model's error is correlated over about this long (it comes from wrong parameters, not white noise) [s]
-  double model_correlation_s = 1.0 / 15.0;
+  /// the model's error is correlated over about this long (it comes from wrong parameters, not white noise) [s].
+  /// Shorter, the filter believes its prediction over several frames more than it should, and a persistent model
+  /// error is taken for a camera calibration error (t, φ: the camera cannot tell them from a pose error) — measured on
+  /// the fusion bench: 1/15 s let the elongated cereal box's calibration estimate drift by 1.5° (24 mm at 0.9 m)
+  double model_correlation_s = 0.25;
   /// random walk of a resting object (nothing pushes it; vibrations) [m/√s, rad/√s]
   double rest_walk_m = 2e-5;
   double rest_walk_rad = 2e-5;
@@ -37,7 +40,8 @@ struct PoseFilterParams {
   double yaw_bias_prior_std_rad = 0.5 * 0.017453292519943295;  ///< … and rotation [rad]
   double bias_walk_std_m = 2e-5;                            ///< their random walk per touch update [m]
   double face_offset_prior_std_m = 0.01;                    ///< δ, the touched face's position error [m]
-  /// a touch measurement counts when the finger centre lies within this of radius + δ̂ off the face [m]
+  /// a touching finger (the force sensor says so) counts as on the nearest face when its centre lies within this of
+  /// radius + δ̂ off it, or within 3σ of the gap the estimate predicts if that is wider [m]
   double touch_window_m = 0.01;
   /// PredictionInput::kFingerForce: the finger pushes only when its force reaches this share of the force that
   /// slides the object there (eq. 4.14: G(F_C)/m_max² ≥ share²); below it the finger rests on the object
@@ -139,6 +143,8 @@ class PoseFilter {
   bool PredictTwist(const mechanics::PlanarSlidingModel& sliding, double mu, const Eigen::Vector3d& pose,
                     const FingerInput& in, Eigen::Vector3d& V) const;
   void Record(const FingerInput& in, const Eigen::Matrix3d& M);
+  // the gap to the face within which a touching finger counts as on it (touch_window_m or 3σ of the predicted gap)
+  double TouchWindow(const FingerInput& in) const;
 
   models::BoxModel model_;
   PoseFilterParams params_;
@@ -152,6 +158,7 @@ class PoseFilter {
   int head_ = -1, size_ = 0;
   double last_frame_stamp_ = -1.0;
   int touched_edge_ = -1;
+  double touch_window_m_ = 0.01;
   int consecutive_gated_ = 0;
   Eigen::Vector3d last_gated_nu_ = Eigen::Vector3d::Zero();
   int applied_ = 0, gated_ = 0, reseeds_ = 0, stale_ = 0;
