@@ -461,7 +461,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
                     bool arm, bool impedance, const std::string& estimator) {
   oms::sim::ControlledPushRequest q;
-  q.task.use_pose_filter = estimator == "filter";
+  q.task.estimator = oms::control::ParsePoseEstimator(estimator);
   q.truth = oms::models::ResolveObject(object);
   q.start = ParsePose(from, "--from");
   q.goal = ParsePose(to, "--to");
@@ -476,7 +476,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunControlledPush(q, log); });
   json j = ControlledPushJson(q, r);
   j["mismatch"] = mismatch;
-  j["estimator"] = q.task.use_pose_filter ? "filter" : "tracker";
+  j["estimator"] = oms::control::ToString(q.task.estimator);
   j["log"] = log_path.empty() ? json(nullptr) : json(log_path);
   return j;
 }
@@ -533,7 +533,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().run_declined = true;  // push the declined ones anyway: is declining honest?
     reqs.back().arm = arm || impedance;
     reqs.back().arm_options.joint_impedance = impedance;
-    reqs.back().task.use_pose_filter = estimator == "filter";
+    reqs.back().task.estimator = oms::control::ParsePoseEstimator(estimator);
   }
   std::vector<oms::sim::ControlledPushResult> res(reqs.size());
   std::vector<std::string> errors(reqs.size());
@@ -616,7 +616,10 @@ json BenchFusion(const std::string& object, int trials, const std::string& world
   for (const auto& e : r.estimators) {
     est[e.name] = {{"rms_position_mm", 1e3 * e.rms_position_m},
                    {"rms_yaw_deg", e.rms_yaw_rad * kDeg},
-                   {"p95_position_mm", 1e3 * e.p95_position_m}};
+                   {"p95_position_mm", 1e3 * e.p95_position_m},
+                   {"median_trial_rms_position_mm", 1e3 * e.median_trial_rms_position_m},
+                   {"worst_trial", e.worst_trial},
+                   {"worst_trial_rms_position_mm", 1e3 * e.worst_trial_rms_position_m}};
   }
   const auto rms = [&](const char* name) { return est[name]["rms_position_mm"].get<double>(); };
   json j = {{"bench", "fusion"},
@@ -743,9 +746,9 @@ int main(int argc, char** argv) {
   push->add_flag("--arm", push_arm, "with --from/--to: push through the simulated arm (VFclik IK, force from joint torques)");
   bool push_impedance = false;
   push->add_flag("--impedance", push_impedance, "with --from/--to: through the arm with joint impedance (the contact deflects it); implies --arm");
-  std::string push_estimator = "tracker";
-  push->add_option("--estimator", push_estimator, "with --from/--to: the pose estimate the law runs on: tracker (complementary filter) or filter (Kalman fusion)")
-      ->check(CLI::IsMember({"tracker", "filter"}));
+  std::string push_estimator = "filter";
+  push->add_option("--estimator", push_estimator, "with --from/--to: the pose estimate the law runs on: tracker (complementary filter), filter (Kalman fusion) or camera (believe each frame, predict in between)")
+      ->check(CLI::IsMember({"tracker", "filter", "camera"}));
 
   std::string scenario_path, world, log_path;
   long long seed = -1;
@@ -781,9 +784,9 @@ int main(int argc, char** argv) {
   bench->add_flag("--arm", bench_arm, "control: push through the simulated arm");
   bool bench_impedance = false;
   bench->add_flag("--impedance", bench_impedance, "control: through the arm with joint impedance; implies --arm");
-  std::string bench_estimator = "tracker";
-  bench->add_option("--estimator", bench_estimator, "control: the pose estimate the law runs on: tracker or filter")
-      ->check(CLI::IsMember({"tracker", "filter"}));
+  std::string bench_estimator = "filter";
+  bench->add_option("--estimator", bench_estimator, "control: the pose estimate the law runs on: tracker, filter or camera")
+      ->check(CLI::IsMember({"tracker", "filter", "camera"}));
   std::string bench_plot;
   bench->add_option("--plot", bench_plot, "fusion: write trial 0's position error over time as an SVG plot to this file");
   bench->add_flag("--json", as_json, "print one JSON object");

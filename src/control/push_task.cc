@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <stdexcept>
 
 namespace oms::control {
 
@@ -136,6 +137,22 @@ void PoseTracker::OnCamera(const sim::CameraReading& raw) {
 
 // ---- task ----
 
+const char* ToString(PoseEstimator estimator) {
+  switch (estimator) {
+    case PoseEstimator::kTracker: return "tracker";
+    case PoseEstimator::kFilter: return "filter";
+    case PoseEstimator::kCamera: return "camera";
+  }
+  return "?";
+}
+
+PoseEstimator ParsePoseEstimator(const std::string& name) {
+  for (PoseEstimator e : {PoseEstimator::kTracker, PoseEstimator::kFilter, PoseEstimator::kCamera}) {
+    if (name == ToString(e)) return e;
+  }
+  throw std::invalid_argument("unknown pose estimator '" + name + "' (tracker, filter or camera)");
+}
+
 const char* ToString(TaskPhase phase) {
   switch (phase) {
     case TaskPhase::kWaitForCamera: return "wait_for_camera";
@@ -155,7 +172,8 @@ PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG
       params_(params),
       controller_(believed, params.controller),
       tracker_(believed, params.tracker),
-      filter_(believed, params.filter) {}
+      filter_(believed, params.filter),
+      camera_(believed) {}
 
 int PushTask::faces_touched() const { return std::popcount(faces_mask_); }
 
@@ -225,7 +243,12 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
   }
   if (force && force->f_W.allFinite()) {
     // tare while the finger is surely free (before the approach), then touch = a force above the threshold
-    if (phase_ == TaskPhase::kWaitForCamera || phase_ == TaskPhase::kToPreContact) {
+    // … and only with readings near the tare so far: a bump into the object on the way to the pre-contact point
+    // must not be averaged in (a tare off by the bump's force reads touch when there is none)
+    const bool free_phase = phase_ == TaskPhase::kWaitForCamera || phase_ == TaskPhase::kToPreContact;
+    const bool near_tare = tare_samples_ < kTareSettleSamples ||
+                           (force->f_W - tare_N_).head<2>().norm() < params_.touch_force_N;
+    if (free_phase && near_tare) {
       ++tare_samples_;
       tare_N_ += (force->f_W - tare_N_) / static_cast<double>(tare_samples_);
     }
@@ -236,6 +259,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
   if (camera) {
     tracker_.OnCamera(*camera);
     filter_.OnCamera(*camera);
+    camera_.OnCamera(*camera);
   }
   if (finger) {
     tracker_.Propagate(t_s, p_WF_.head<2>(), v_WF_.head<2>(), params_.finger_radius_m,
@@ -249,6 +273,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
       in.radius_m = params_.finger_radius_m;
       in.touching = touching_ && phase_ != TaskPhase::kWaitForCamera && phase_ != TaskPhase::kToPreContact;
       filter_.Propagate(in);
+      camera_.Propagate(in);
     }
   }
   if (phase_ == TaskPhase::kPush) push_time_s_ += dt;

@@ -1,5 +1,6 @@
 #include "oms/prediction/pose_filter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -115,7 +116,9 @@ double PoseFilter::TouchWindow(const FingerInput& in) const {
   H(2) = -n_W.dot(Perp(arm));
   H(6) = -1.0;
   const double S = H * P_ * H.transpose() + params_.touch_std_m * params_.touch_std_m;
-  return std::max(params_.touch_window_m, 3.0 * std::sqrt(std::max(S, 0.0)));
+  // … but at most twice touch_window_m: a wider gate lets a touch on another face (a corner, a bump on the way)
+  // be taken for this one, and its large innovation drags the calibration states far off (seen on the fusion bench)
+  return std::clamp(3.0 * std::sqrt(std::max(S, 0.0)), params_.touch_window_m, 2.0 * params_.touch_window_m);
 }
 
 Mat3 PoseFilter::Advance(const FingerInput& in) {
@@ -174,7 +177,11 @@ Mat3 PoseFilter::Advance(const FingerInput& in) {
   // touch: the finger's centre lies radius + δ off the real face, along the face's normal
   if (in.touching) {
     const Touch touch = FindTouch(model_.support_O(), x_.head<3>(), in.p_WF);
-    const bool on_face = touch.bp.edge_param > 0.0 && touch.bp.edge_param < 1.0;
+    // on a face, at least a finger radius from its corners: near a corner the finger may touch the other face
+    const double edge_length =
+        (model_.support_O().vertex(touch.bp.edge + 1) - model_.support_O().vertex(touch.bp.edge)).norm();
+    const double from_corner = std::min(touch.bp.edge_param, 1.0 - touch.bp.edge_param) * edge_length;
+    const bool on_face = from_corner > in.radius_m;
     const double gap = touch.signed_distance - in.radius_m - x_(6);
     if (on_face && std::abs(gap) < touch_window_m_) {
       if (touch.bp.edge != touched_edge_) {

@@ -129,6 +129,23 @@ FusionBenchResult RunFusionBench(const FusionBenchOptions& o) {
     }
     EstimatorError err;
     err.name = kNames[i];
+    std::vector<double> trial_rms;
+    for (std::size_t k = 0; k < per.size(); ++k) {
+      const auto& v = per[k].sq_pos[i];
+      if (v.empty()) continue;
+      double sum = 0.0;
+      for (double x : v) sum += x;
+      trial_rms.push_back(std::sqrt(sum / static_cast<double>(v.size())));
+      if (trial_rms.back() > err.worst_trial_rms_position_m) {
+        err.worst_trial_rms_position_m = trial_rms.back();
+        err.worst_trial = static_cast<int>(k);
+      }
+    }
+    if (!trial_rms.empty()) {
+      const auto mid = trial_rms.begin() + static_cast<std::ptrdiff_t>(trial_rms.size() / 2);
+      std::nth_element(trial_rms.begin(), mid, trial_rms.end());
+      err.median_trial_rms_position_m = *mid;
+    }
     if (!all.empty()) {
       double sum = 0.0;
       for (double v : all) sum += v;

@@ -88,12 +88,22 @@ class PoseTracker {
 enum class TaskPhase { kWaitForCamera, kToPreContact, kApproach, kPush, kBackOff, kRetreat, kDone };
 const char* ToString(TaskPhase phase);
 
+/// The pose estimate the law runs on.
+enum class PoseEstimator {
+  kTracker,  ///< PoseTracker: complementary filter, camera calibration learnt by touch
+  kFilter,   ///< prediction::PoseFilter: Kalman fusion of camera, touch and the sliding model, latency compensated
+  kCamera,   ///< prediction::CameraPredictor: each arriving frame believed, the model in between (seed sec. 4.5.2)
+};
+/// "tracker", "filter", "camera".
+const char* ToString(PoseEstimator estimator);
+/// Parses ToString's names. @throws std::invalid_argument naming the value otherwise.
+PoseEstimator ParsePoseEstimator(const std::string& name);
+
 struct PushTaskParams {
   PushControllerParams controller;
   PoseTracker::Params tracker;
-  /// Run the law on the Kalman filter's fused estimate (prediction::PoseFilter: camera, touch and the sliding model,
-  /// latency compensated) instead of the PoseTracker's; both run, the choice decides which one the law reads.
-  bool use_pose_filter = false;
+  /// The estimate the law runs on; all three run on the same readings, this decides which one the law reads.
+  PoseEstimator estimator = PoseEstimator::kFilter;
   prediction::PoseFilterParams filter;
   double finger_radius_m = 0.01;      ///< the robot's fingertip radius [m]
   double standoff_m = 0.02;           ///< pre-contact point: this far from the face along its normal [m]
@@ -142,8 +152,15 @@ class PushTask {
   const std::string& end_reason() const { return end_reason_; }
   const PoseTracker& tracker() const { return tracker_; }
   const prediction::PoseFilter& filter() const { return filter_; }
-  /// The estimate the law runs on (the filter's or the tracker's, PushTaskParams::use_pose_filter).
-  geometry::Pose2 estimate() const { return params_.use_pose_filter ? filter_.estimate() : tracker_.estimate(); }
+  /// The estimate the law runs on (PushTaskParams::estimator).
+  geometry::Pose2 estimate() const {
+    switch (params_.estimator) {
+      case PoseEstimator::kFilter: return filter_.estimate();
+      case PoseEstimator::kCamera: return camera_.estimate();
+      case PoseEstimator::kTracker: break;
+    }
+    return tracker_.estimate();
+  }
   const PushCommand& last_command() const { return last_; }
   const std::optional<PushingPoint>& pushing_point() const { return point_; }
   /// The planned path of the current push (Guidance::kPlannedPath; invalid before the touch).
@@ -166,10 +183,24 @@ class PushTask {
   PushController controller_;
   PoseTracker tracker_;
   prediction::PoseFilter filter_;
+  prediction::CameraPredictor camera_;
   Eigen::Vector3d force_N_ = Eigen::Vector3d::Zero();  // last force reading, tare removed
-  bool EstimatorReady() const { return params_.use_pose_filter ? filter_.initialized() : tracker_.initialized(); }
-  double FaceOffset() const { return params_.use_pose_filter ? filter_.face_offset() : tracker_.face_offset(); }
-  int EstimatorResets() const { return params_.use_pose_filter ? filter_.reseeds() : tracker_.resets(); }
+  bool EstimatorReady() const {
+    return params_.estimator == PoseEstimator::kFilter   ? filter_.initialized()
+           : params_.estimator == PoseEstimator::kCamera ? camera_.initialized()
+                                                         : tracker_.initialized();
+  }
+  // the camera predictor knows no face offset and never re-seeds (it believes every frame)
+  double FaceOffset() const {
+    return params_.estimator == PoseEstimator::kFilter   ? filter_.face_offset()
+           : params_.estimator == PoseEstimator::kCamera ? 0.0
+                                                         : tracker_.face_offset();
+  }
+  int EstimatorResets() const {
+    return params_.estimator == PoseEstimator::kFilter   ? filter_.reseeds()
+           : params_.estimator == PoseEstimator::kCamera ? 0
+                                                         : tracker_.resets();
+  }
   TaskPhase phase_ = TaskPhase::kWaitForCamera;
   std::string end_reason_;
   std::optional<PushingPoint> point_;
@@ -177,6 +208,7 @@ class PushTask {
   bool have_finger_ = false;
   Eigen::Vector3d tare_N_ = Eigen::Vector3d::Zero();
   int tare_samples_ = 0;
+  static constexpr int kTareSettleSamples = 10;  // the first readings set the tare unconditionally
   bool touching_ = false;
   double last_touch_s_ = 0.0;
   double phase_start_s_ = 0.0;

@@ -27,6 +27,9 @@ struct EstimatorError {
   double rms_position_m = 0.0;
   double rms_yaw_rad = 0.0;
   double p95_position_m = 0.0;
+  double median_trial_rms_position_m = 0.0;  ///< the median over trials of each trial's RMS (robust to one bad trial)
+  int worst_trial = -1;                      ///< the trial with the largest RMS position error
+  double worst_trial_rms_position_m = 0.0;
 };
 
 /// The estimators compared: `filter` (prediction::PoseFilter, Kalman fusion of camera, touch and model, latency
