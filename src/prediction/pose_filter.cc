@@ -116,9 +116,8 @@ double PoseFilter::TouchWindow(const FingerInput& in) const {
   H(2) = -n_W.dot(Perp(arm));
   H(6) = -1.0;
   const double S = H * P_ * H.transpose() + params_.touch_std_m * params_.touch_std_m;
-  // … but at most twice touch_window_m: a wider gate lets a touch on another face (a corner, a bump on the way)
-  // be taken for this one, and its large innovation drags the calibration states far off (seen on the fusion bench)
-  return std::clamp(3.0 * std::sqrt(std::max(S, 0.0)), params_.touch_window_m, 2.0 * params_.touch_window_m);
+  // (a long box believed 20 % short has its end face 24 mm off: a fixed window would never let the touch find it)
+  return std::max(params_.touch_window_m, 3.0 * std::sqrt(std::max(S, 0.0)));
 }
 
 Mat3 PoseFilter::Advance(const FingerInput& in) {
