@@ -149,7 +149,12 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   out.faces_touched = task.faces_touched();
   out.finger_slip_fraction = push_steps > 0 ? static_cast<double>(slip_steps) / static_cast<double>(push_steps) : 0.0;
   out.push_time_s = task.push_time_s();
-  out.camera_outliers_rejected = task.tracker().outliers_rejected();
+  // the frames the estimate the law ran on did not apply (the camera predictor believes every frame)
+  switch (task_params.estimator) {
+    case control::PoseEstimator::kFilter: out.camera_outliers_rejected = task.filter().frames_gated(); break;
+    case control::PoseEstimator::kTracker: out.camera_outliers_rejected = task.tracker().outliers_rejected(); break;
+    case control::PoseEstimator::kCamera: out.camera_outliers_rejected = 0; break;
+  }
   out.reached = Success(q, out);
   if (arm) arm_stats.Report(*arm, out);
   return out;

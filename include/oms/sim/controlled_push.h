@@ -85,7 +85,7 @@ struct ControlledPushResult {
   int faces_touched = 0;
   double finger_slip_fraction = 0.0;  ///< share of the pushing steps in which the truth's finger slipped
   double push_time_s = 0.0;
-  int camera_outliers_rejected = 0;
+  int camera_outliers_rejected = 0;  ///< frames the law's estimate did not apply (filter: gated, tracker: outliers)
   /// with ControlledPushRequest::arm: the arm's figures over the run (else 0)
   bool arm_used = false;
   double arm_tilt_deg = 0.0;                    ///< the finger's tilt from vertical at the start (0: finger down)
