@@ -57,6 +57,18 @@ Touch FindTouch(const geometry::Polygon& outline_O, const Vec3& pose, const Eige
   return t;
 }
 
+// ∂h/∂x of the touch measurement h = sd(p_F) − r − δ for a face with outward normal n_W at pose `pose`:
+// sd = n_W·(p_F − p) − d with n_W = R(θ) n_O, so ∂sd/∂p = −n_W, ∂sd/∂θ = (ẑ × n_W)·(p_F − p) = −n_W·(ẑ × (p_F − p))
+Eigen::Matrix<double, 1, PoseFilter::kStateSize> TouchJacobian(const Eigen::Vector2d& n_W, const Vec3& pose,
+                                                               const Eigen::Vector2d& p_WF) {
+  Eigen::Matrix<double, 1, PoseFilter::kStateSize> H = Eigen::Matrix<double, 1, PoseFilter::kStateSize>::Zero();
+  H(0) = -n_W.x();
+  H(1) = -n_W.y();
+  H(2) = -n_W.dot(Perp(p_WF - pose.head<2>()));
+  H(6) = -1.0;
+  return H;
+}
+
 }  // namespace
 
 void PoseFilterParams::Validate() const {
@@ -108,14 +120,14 @@ double PoseFilter::TouchWindow(const FingerInput& in) const {
   // three of its standard deviations, and never less than touch_window_m
   if (!in.touching) return params_.touch_window_m;
   const Touch touch = FindTouch(model_.support_O(), x_.head<3>(), in.p_WF);
-  const Eigen::Vector2d n_W = Rot(x_(2)) * touch.bp.normal;
-  const Eigen::Vector2d arm = in.p_WF - x_.head<2>();
-  Eigen::Matrix<double, 1, kStateSize> H = Eigen::Matrix<double, 1, kStateSize>::Zero();
-  H(0) = -n_W.x();
-  H(1) = -n_W.y();
-  H(2) = -n_W.dot(Perp(arm));
-  H(6) = -1.0;
-  const double S = H * P_ * H.transpose() + params_.touch_std_m * params_.touch_std_m;
+  const auto H = TouchJacobian(Rot(x_(2)) * touch.bp.normal, x_.head<3>(), in.p_WF);
+  double S = H * P_ * H.transpose() + params_.touch_std_m * params_.touch_std_m;
+  if (touch.bp.edge != touched_edge_) {
+    // another face than the one δ̂ belongs to: its offset is unknown (the prior), uncorrelated with the rest
+    const Eigen::Matrix<double, 1, 3> Hp = H.head<3>();
+    S = Hp * P_.topLeftCorner<3, 3>() * Hp.transpose() + params_.touch_std_m * params_.touch_std_m +
+        params_.face_offset_prior_std_m * params_.face_offset_prior_std_m;
+  }
   // (a long box believed 20 % short has its end face 24 mm off: a fixed window would never let the touch find it)
   return std::max(params_.touch_window_m, 3.0 * std::sqrt(std::max(S, 0.0)));
 }
@@ -181,9 +193,10 @@ Mat3 PoseFilter::Advance(const FingerInput& in) {
         (model_.support_O().vertex(touch.bp.edge + 1) - model_.support_O().vertex(touch.bp.edge)).norm();
     const double from_corner = std::min(touch.bp.edge_param, 1.0 - touch.bp.edge_param) * edge_length;
     const bool on_face = from_corner > in.radius_m;
-    const double gap = touch.signed_distance - in.radius_m - x_(6);
+    const bool new_face = touch.bp.edge != touched_edge_;
+    const double gap = touch.signed_distance - in.radius_m - (new_face ? 0.0 : x_(6));
     if (on_face && std::abs(gap) < touch_window_m_) {
-      if (touch.bp.edge != touched_edge_) {
+      if (new_face) {
         // another face: its offset is unknown again
         touched_edge_ = touch.bp.edge;
         x_(6) = 0.0;
@@ -195,13 +208,7 @@ Mat3 PoseFilter::Advance(const FingerInput& in) {
       P_(3, 3) += walk;
       P_(4, 4) += walk;
       P_(5, 5) += walk / (0.5 * 0.5);  // a rotation error that moves a point 0.5 m away by the walk
-      const Eigen::Vector2d n_W = Rot(x_(2)) * touch.bp.normal;
-      const Eigen::Vector2d arm = in.p_WF - x_.head<2>();
-      Eigen::Matrix<double, 1, kStateSize> H = Eigen::Matrix<double, 1, kStateSize>::Zero();
-      H(0) = -n_W.x();
-      H(1) = -n_W.y();
-      H(2) = -n_W.dot(Perp(arm));
-      H(6) = -1.0;
+      const auto H = TouchJacobian(Rot(x_(2)) * touch.bp.normal, x_.head<3>(), in.p_WF);
       const State PH = P_ * H.transpose();
       const double S = H.dot(PH) + params_.touch_std_m * params_.touch_std_m;
       const State K = PH / S;
