@@ -67,13 +67,7 @@ TrialErrors RunTrial(const FusionBenchOptions& o, int k) {
       gated.OnCamera(*r.camera);
     }
     if (!r.finger) return;
-    prediction::FingerInput in;
-    in.t_s = r.finger->stamp_s;
-    in.p_WF = r.finger->p_WF.head<2>();
-    in.v_WF = r.finger->v_WF.head<2>();
-    in.f_W = f.head<2>();
-    in.radius_m = q.task.finger_radius_m;
-    in.touching = task.touching();
+    const prediction::FingerInput in = prediction::MakeFingerInput(*r.finger, f, q.task.finger_radius_m, task.touching());
     filter.Propagate(in);
     filter_force.Propagate(in);
     camera.Propagate(in);

@@ -257,13 +257,7 @@ MonitoredPush RunMonitoredPush(ControlledPushRequest q, const prediction::PoseFi
       }
     }
     if (r.finger) {
-      prediction::FingerInput in;
-      in.t_s = r.finger->stamp_s;
-      in.p_WF = r.finger->p_WF.head<2>();
-      in.v_WF = r.finger->v_WF.head<2>();
-      in.f_W = f_W.head<2>();
-      in.radius_m = radius_m;
-      in.touching = task.touching();
+      const prediction::FingerInput in = prediction::MakeFingerInput(*r.finger, f_W, radius_m, task.touching());
       filter.Propagate(in);
       if (const auto alert = monitor.OnContact(in.t_s, in.touching, task.phase() == control::TaskPhase::kPush)) {
         out.alerts.push_back({*alert, out.frame_stamps_s.empty() ? 0 : out.frame_stamps_s.size() - 1});

@@ -259,13 +259,7 @@ TEST(PoseFilter, FusedEstimateBeatsBelievingTheCameraInASimulatedPush) {
       baseline.OnCamera(*r.camera);
     }
     if (!r.finger) return;
-    FingerInput in;
-    in.t_s = r.finger->stamp_s;
-    in.p_WF = r.finger->p_WF.head<2>();
-    in.v_WF = r.finger->v_WF.head<2>();
-    in.f_W = f.head<2>();
-    in.radius_m = q.task.finger_radius_m;
-    in.touching = task.touching();
+    const FingerInput in = MakeFingerInput(*r.finger, f, q.task.finger_radius_m, task.touching());
     filter.Propagate(in);
     baseline.Propagate(in);
     if (task.phase() == control::TaskPhase::kPush) {

@@ -30,6 +30,20 @@ struct FingerInput {
   bool touching = false;                           ///< the force sensor says the finger touches the object
 };
 
+/// The predictor's input from a robot's finger reading (3D, W; the table-plane part is used), the force of the
+/// finger on the object with the sensor's tare removed [N, W], the fingertip radius and the touch verdict.
+inline FingerInput MakeFingerInput(const sim::FingerReading& reading, const Eigen::Vector3d& f_tared_W, double radius_m,
+                                   bool touching) {
+  FingerInput in;
+  in.t_s = reading.stamp_s;
+  in.p_WF = reading.p_WF.head<2>();
+  in.v_WF = reading.v_WF.head<2>();
+  in.f_W = f_tared_W.head<2>();
+  in.radius_m = radius_m;
+  in.touching = touching;
+  return in;
+}
+
 /// When the predictor counts the finger as pushing (sec. 4.5.2: a force threshold from eq. 4.14 and the distance
 /// to the faces).
 struct PushingTest {
