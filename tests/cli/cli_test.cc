@@ -11,38 +11,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/cli_run.h"
+
 namespace {
 
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-// a scratch path private to this process: ctest runs the tests of this file in parallel processes
-std::string Scratch(const std::string& name) {
-  return ::testing::TempDir() + "/oms_cli_" + std::to_string(getpid()) + "_" + name;
-}
-
-CliRun Oms(const std::string& args) {
-  const std::string err_file = Scratch("stderr.txt");
-  const std::string cmd = std::string(OMS_CLI) + " " + args + " 2>" + err_file;
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(pipe);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  std::remove(err_file.c_str());
-  return r;
-}
+using oms::testing::CliRun;
+using oms::testing::Oms;
+using oms::testing::Scratch;
 
 json Json(const std::string& args) {
   const CliRun r = Oms(args);

@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/cli_run.h"
+
 namespace {
 
 using ::testing::HasSubstr;
@@ -19,34 +21,9 @@ using nlohmann::json;
 
 const std::string kData = "/work/shared/data/mit-push";
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Scratch(const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::path(::testing::TempDir()) / ("oms_predict_cli_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
-
-CliRun Oms(const std::string& args) {
-  const std::string err_file = Scratch("stderr.txt");
-  const std::string cmd = std::string(OMS_CLI) + " " + args + " 2>" + err_file;
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(pipe);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+using oms::testing::CliRun;
+using oms::testing::Oms;
+using oms::testing::Scratch;
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
