@@ -29,6 +29,13 @@ void RequireNonNegative(double v, const char* name) {
   }
 }
 
+void RequireShare(double v, const char* name) {
+  if (!(v >= 0.0 && v < 1.0)) {
+    throw std::invalid_argument(std::string("PoseFilterParams.") + name + " must be in [0, 1), got " +
+                                internal::Str(v));
+  }
+}
+
 // ẑ × a
 Eigen::Vector2d Perp(const Eigen::Vector2d& a) { return {-a.y(), a.x()}; }
 
@@ -57,9 +64,11 @@ Touch FindTouch(const geometry::Polygon& outline_O, const Vec3& pose, const Eige
   return t;
 }
 
+}  // namespace
+
 // ∂h/∂x of the touch measurement h = sd(p_F) − r − δ for a face with outward normal n_W at pose `pose`:
 // sd = n_W·(p_F − p) − d with n_W = R(θ) n_O, so ∂sd/∂p = −n_W, ∂sd/∂θ = (ẑ × n_W)·(p_F − p) = −n_W·(ẑ × (p_F − p))
-Eigen::Matrix<double, 1, PoseFilter::kStateSize> TouchJacobian(const Eigen::Vector2d& n_W, const Vec3& pose,
+Eigen::Matrix<double, 1, PoseFilter::kStateSize> TouchJacobian(const Eigen::Vector2d& n_W, const Eigen::Vector3d& pose,
                                                                const Eigen::Vector2d& p_WF) {
   Eigen::Matrix<double, 1, PoseFilter::kStateSize> H = Eigen::Matrix<double, 1, PoseFilter::kStateSize>::Zero();
   H(0) = -n_W.x();
@@ -69,16 +78,11 @@ Eigen::Matrix<double, 1, PoseFilter::kStateSize> TouchJacobian(const Eigen::Vect
   return H;
 }
 
-}  // namespace
-
 void PoseFilterParams::Validate() const {
   RequirePositive(camera_xy_std_m, "camera_xy_std_m");
   RequirePositive(camera_yaw_std_rad, "camera_yaw_std_rad");
   RequirePositive(touch_std_m, "touch_std_m");
-  if (!(parameter_uncertainty >= 0.0 && parameter_uncertainty < 1.0)) {
-    throw std::invalid_argument("PoseFilterParams.parameter_uncertainty must be in [0, 1), got " +
-                                internal::Str(parameter_uncertainty));
-  }
+  RequireShare(parameter_uncertainty, "parameter_uncertainty");
   RequireNonNegative(model_error, "model_error");
   RequirePositive(model_correlation_s, "model_correlation_s");
   RequireNonNegative(rest_walk_m, "rest_walk_m");
@@ -88,10 +92,7 @@ void PoseFilterParams::Validate() const {
   RequireNonNegative(bias_walk_std_m, "bias_walk_std_m");
   RequirePositive(face_offset_prior_std_m, "face_offset_prior_std_m");
   RequirePositive(touch_window_m, "touch_window_m");
-  if (!(pushing_force_share >= 0.0 && pushing_force_share < 1.0)) {
-    throw std::invalid_argument("PoseFilterParams.pushing_force_share must be in [0, 1), got " +
-                                internal::Str(pushing_force_share));
-  }
+  RequireShare(pushing_force_share, "pushing_force_share");
   RequirePositive(gate_nis, "gate_nis");
   if (frames_to_reseed < 1) {
     throw std::invalid_argument("PoseFilterParams.frames_to_reseed must be >= 1, got " +

@@ -105,6 +105,32 @@ TEST(PoseFilter, TheTouchLocatesTheFaceAlongItsNormal) {
   EXPECT_NEAR(filter.camera_bias().x() - filter.camera_yaw_bias_rad() * p.y(), 0.003, 3e-4);
 }
 
+TEST(PoseFilter, TouchJacobianMatchesFiniteDifferences) {
+  // the finger centre's signed distance from face −x of the ice tea, off centre, at a turned pose
+  const models::BoxModel model = IceTea();
+  const Eigen::Vector3d pose(0.8, -0.2, 0.35);
+  const geometry::Pose2 X(pose.x(), pose.y(), pose.z());
+  const Eigen::Vector2d p_WF = X * Eigen::Vector2d(-0.5 * model.params().dimensions_m.x() - 0.01, 0.02);
+  const auto sd = [&](const Eigen::Vector3d& q) {
+    const geometry::Pose2 Xq(q.x(), q.y(), q.z());
+    const geometry::BoundaryPoint b = model.support_O().NearestBoundaryPoint(Xq.TransformToChild(p_WF));
+    return b.inside ? -b.distance : b.distance;
+  };
+  const geometry::BoundaryPoint bp = model.support_O().NearestBoundaryPoint(X.TransformToChild(p_WF));
+  ASSERT_GT(bp.edge_param, 0.1);
+  ASSERT_LT(bp.edge_param, 0.9);
+  const auto H = TouchJacobian(X.RotateToParent(bp.normal), pose, p_WF);
+  constexpr double kH = 1e-6;
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Vector3d plus = pose, minus = pose;
+    plus(i) += kH;
+    minus(i) -= kH;
+    EXPECT_NEAR(H(i), (sd(plus) - sd(minus)) / (2.0 * kH), 1e-6) << i;
+  }
+  EXPECT_EQ(H(6), -1.0);
+  EXPECT_EQ(H.segment<3>(3).norm(), 0.0);
+}
+
 TEST(PoseFilter, PredictsTheModelsMotionBetweenFrames) {
   const models::BoxModel model = IceTea();
   PoseFilter filter(model);
@@ -132,7 +158,6 @@ double LatencyTrackingError(double stamp_offset_s) {
   PoseFilter filter(model);
   const geometry::Pose2 X0(0.8, -0.2, 0.0);
   const double speed = 0.05, latency = 0.05;
-  sim::Rng rng(3, 1);
   double err_sum = 0.0;
   int n = 0;
   int next_frame = 0;
@@ -154,7 +179,6 @@ double LatencyTrackingError(double stamp_offset_s) {
       ++n;
     }
   }
-  (void)rng;
   return err_sum / n;
 }
 

@@ -58,6 +58,12 @@ struct PoseFilterParams {
   void Validate() const;
 };
 
+/// ∂h/∂x of the filter's touch measurement h = sd(p_WF) − r − δ (sd: the finger centre's signed distance from the face
+/// with outward unit normal n_W [W] of the object at `pose` (x, y, θ of X_WO)), over the PoseFilter state
+/// (pose, t_x, t_y, φ, δ): ∂sd/∂p = −n_W, ∂sd/∂θ = −n_W·(ẑ × (p_WF − p)), ∂h/∂δ = −1.
+Eigen::Matrix<double, 1, 7> TouchJacobian(const Eigen::Vector2d& n_W, const Eigen::Vector3d& pose,
+                                          const Eigen::Vector2d& p_WF);
+
 /// One measurement update, for the perturbation monitor: innovation ν = z − h(x̂) with covariance S = H P Hᵀ + R at
 /// the measurement's time, and how the update moved the pose error: e⁺ = A e (A = I − K H on the pose block).
 /// `transfer` carries a pose error from the previous camera update's time to this one (propagation and touch
