@@ -29,6 +29,9 @@ find_package(urdfdom REQUIRED)
 # recorded pushes (the MIT push dataset) are HDF5 files; the C library is enough. Found through pkg-config:
 # CMake's FindHDF5 test-compiles C, a language this project does not enable
 find_package(PkgConfig REQUIRED)
+# the knowledge base: the robot's own measurements in SQLite; online identification: nonlinear least squares
+find_package(SQLite3 REQUIRED)
+find_package(Ceres REQUIRED)
 pkg_check_modules(OMS_HDF5 REQUIRED hdf5)
 find_library(OMS_HDF5_LIBRARY hdf5 HINTS ${OMS_HDF5_LIBRARY_DIRS} REQUIRED NO_DEFAULT_PATH)
 find_library(OMS_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
@@ -64,6 +67,7 @@ target_link_libraries(oms PUBLIC Eigen3::Eigen PRIVATE yaml-cpp mujoco::mujoco $
 target_include_directories(oms SYSTEM PRIVATE ${OMS_KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 target_include_directories(oms SYSTEM PRIVATE ${OMS_HDF5_INCLUDE_DIRS})
 target_link_libraries(oms PRIVATE ${OMS_HDF5_LIBRARY})
+target_link_libraries(oms PRIVATE SQLite::SQLite3 Ceres::ceres)
 target_link_libraries(oms PRIVATE ${OMS_KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
 set_target_properties(oms PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME oms)
 

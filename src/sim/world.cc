@@ -65,7 +65,15 @@ void World::SetLog(JsonlLog* log) {
       .Field("yaw0_rad", s.initial_pose.theta())
       .Field("finger_radius_m", s.finger.radius_m)
       .Field("finger_height_m", s.finger_height_m)
-      .End();
+      // the object as the scenario describes it (the truth's parameters: a replay draws it, metrics use it)
+      .Field("object_lx_m", s.object.dimensions_m.x())
+      .Field("object_ly_m", s.object.dimensions_m.y())
+      .Field("object_lz_m", s.object.dimensions_m.z())
+      .Field("object_mass_kg", s.object.mass_kg);
+  if (s.goal) {
+    log_->Field("goal_x_m", s.goal->x()).Field("goal_y_m", s.goal->y()).Field("goal_yaw_rad", s.goal->theta());
+  }
+  log_->End();
 }
 
 void World::ApplyPerturbations(double t_start, double t_end) {
