@@ -97,7 +97,10 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     task_params.filter.yaw_bias_prior_std_rad = 1e-5;
   }
   control::PushTask task(believed, q.goal, task_params);
-  World world(s);
+  // the log's header names the goal (a replay draws it)
+  Scenario logged = s;
+  logged.goal = q.goal;
+  World world(logged);
   world.SetLog(log);
   ControlledPushResult out;
   // through the arm: its tip at the world finger's start, the table top at z = kArmTableHeight_m in the arm's W
@@ -131,6 +134,13 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     const Eigen::Vector3d v_cmd = task.Update(world.time(), readings.force, readings.finger, readings.camera);
     readings = step_world(v_cmd);
     if (q.observer) q.observer(world, readings, task);
+    if (log != nullptr && readings.finger) {
+      // the estimate the law runs on, at the finger sensor's rate: what a replay shows next to truth and camera
+      const geometry::Pose2& X = task.estimate();
+      log->Begin(world.time(), "estimate").Field("x_m", X.x()).Field("y_m", X.y()).Field("yaw_rad", X.theta())
+          .Field("estimator", control::ToString(task_params.estimator)).Field("phase", control::ToString(task.phase()))
+          .End();
+    }
     if (task.phase() == control::TaskPhase::kPush && world.truth().in_contact) {
       ++push_steps;
       const auto mode = world.truth().mode;
@@ -200,6 +210,7 @@ Scenario MakeControlledScenario(const ControlledPushRequest& q) {
   s.force_sensor = q.force_sensor;
   s.finger_sensor = q.finger_sensor;
   s.camera = q.camera;
+  s.exact.com_offset_m = q.true_cop_offset_m;
   if (!q.sensor_noise) MakeIdeal(s);
   // the believed object decides the height (sec. 5.1) and where the finger waits: behind the pre-contact point the
   // controller will choose (from the true start here; the controller itself only sees the camera)
@@ -282,6 +293,7 @@ ControlledPushRequest Nominal(const ControlledPushRequest& q) {
   nominal.world = TruthKind::kEllipsoid;
   nominal.perturbations.clear();
   nominal.arm = false;  // the planner's own model has a free finger
+  nominal.observer = nullptr;  // observers watch the real push only (its contract), not the planner's runs
   // the own-model run must do clearly better than the success bounds to leave room for the real world
   nominal.success_position_m = q.plan_margin * q.success_position_m;
   nominal.success_yaw_rad = q.plan_margin * q.success_yaw_rad;

@@ -19,9 +19,11 @@ std::unique_ptr<TruthBackend> MakeTruth(const Scenario& s) {
       return std::make_unique<QuasiStaticTruth>("ellipsoid", model, std::make_unique<EllipsoidSlidingPhysics>(model),
                                                 s.quasi_static);
     case TruthKind::kExact: {
-      // the true centre of pressure sits at exact.com_offset_m from the nominal one (origin of O): linear pressure
+      // the true centre of pressure sits at exact.com_offset_m from the nominal one (origin of O): linear pressure.
+      // An object whose centre of mass is off its geometric centre has O there (BoxModel), so its pressure is
+      // linear about O too — uniform pressure would put the centre of pressure back at the geometric centre
       const auto pressure =
-          s.exact.com_offset_m.isZero()
+          s.exact.com_offset_m.isZero() && s.object.com_offset_m.head<2>().isZero()
               ? mechanics::PressureDistribution::Uniform(model.support_O(), s.object.weight_N(), s.exact.cells_per_axis)
               : mechanics::PressureDistribution::Linear(model.support_O(), s.exact.com_offset_m, s.object.weight_N(),
                                                         s.exact.cells_per_axis);

@@ -69,6 +69,26 @@ TEST(ControlledPush, ReachesTheThesisGoalInTheExactWorldWithNoise) {
   EXPECT_LT(r.final_error_rad, 2.0 * kDeg);
 }
 
+// the observer watches the real push only: never the planner's own-model runs (their world is the ellipsoid, their
+// clock starts again at 0), and it sees every step of the real one, in order
+TEST(ControlledPush, TheObserverSeesOnlyTheRealPush) {
+  ControlledPushRequest q = Request("ice-tea", Pose2(0.96, -0.28, 0.0), Pose2(0.7, -0.12, 0.0), TruthKind::kExact);
+  int calls = 0, foreign = 0, backwards = 0;
+  double t_last = -1.0;
+  q.observer = [&](const World& world, const Readings&, const control::PushTask&) {
+    ++calls;
+    if (world.truth_name() != "exact") ++foreign;
+    if (world.time() <= t_last) ++backwards;
+    t_last = world.time();
+  };
+  const ControlledPushResult r = RunControlledPush(q);
+  EXPECT_GT(r.feasibility.candidates_tried, 1);  // the planner did run its own pushes
+  EXPECT_EQ(foreign, 0);
+  EXPECT_EQ(backwards, 0);
+  // one call per step of the push; the 200 settling steps after it are not observed
+  EXPECT_NEAR(calls, std::lround(r.duration_s / 1e-3) - 200, 1);
+}
+
 // a pure rotation in place: with ideal sensors a tight planned loop does it (the own model and the world agree);
 // with the default sensors the planner's noisy run fails it, so it is declined, with a reason, and forced, it
 // really fails

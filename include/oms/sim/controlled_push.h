@@ -28,6 +28,10 @@ struct ControlledPushRequest {
   /// size error of the pushed face (F × the larger half-size / √3, the std of a uniform error), at least 0.1 mm.
   double believed_uncertainty = 0.0;
   geometry::Pose2 start, goal;
+  /// Where the truth's centre of pressure really is, off the origin of O that the camera sees and the controller
+  /// believes [m] (in O): the `exact` world's hidden offset (ExactTruthParams::com_offset_m, a linear pressure
+  /// about it). The other worlds ignore it. Zero: none.
+  Eigen::Vector2d true_cop_offset_m = Eigen::Vector2d::Zero();
   TruthKind world = TruthKind::kExact;
   std::uint64_t seed = 1;
   control::PushTaskParams task;
