@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "shapes.h"
 #include "oms/geometry/polygon.h"
 #include "oms/prediction/mit_push_file.h"
 #include "oms/prediction/push_replay.h"
@@ -30,39 +31,7 @@ using oms::prediction::ReplaySummary;
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-// outlines by shape name from a shapes.json: {"name": [[x, y], ...], ...} in metres, object frame
-std::map<std::string, oms::geometry::Polygon> LoadShapes(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the shapes file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
-  }
-  if (!j.is_object()) throw std::runtime_error(path + ": expected an object {shape: [[x, y], ...]}");
-  std::map<std::string, oms::geometry::Polygon> out;
-  for (const auto& [name, list] : j.items()) {
-    try {
-      std::vector<Eigen::Vector2d> vertices;
-      for (const auto& v : list) vertices.emplace_back(v.at(0).get<double>(), v.at(1).get<double>());
-      out.emplace(name, oms::geometry::Polygon(std::move(vertices)));
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ": shape '" + name + "': " + e.what());
-    }
-  }
-  return out;
-}
-
-// --shapes, else <dir>/shapes.json, else <dir>/../shapes.json (the dataset keeps it beside the surface folders)
-std::optional<std::string> ShapesFileFor(const std::string& log, const std::string& flag) {
-  if (!flag.empty()) return flag;
-  const std::filesystem::path dir = std::filesystem::absolute(log).parent_path();
-  for (const auto& candidate : {dir / "shapes.json", dir.parent_path() / "shapes.json"}) {
-    if (std::filesystem::is_regular_file(candidate)) return candidate.lexically_normal().string();
-  }
-  return std::nullopt;
-}
+using oms::cli::LoadShapes;
 
 json SummaryJson(const ReplaySummary& s) {
   return {{"count", s.count},
@@ -147,7 +116,7 @@ json RunPredict(const PredictOptions& o) {
   for (const std::string& log : o.logs) {
     FileReplay f;
     f.path = log;
-    const std::optional<std::string> shapes_path = ShapesFileFor(log, o.shapes);
+    const std::optional<std::string> shapes_path = oms::cli::FindShapesFile(log, o.shapes);
     if (!shapes_path) {
       f.error = log + ": no shapes.json in its directory or the one above (use --shapes FILE)";
       replays.push_back(std::move(f));
@@ -215,7 +184,7 @@ json RunPredict(const PredictOptions& o) {
     std::vector<std::string> case_shapes;
     for (std::size_t i = 0; i < recordings.size(); ++i) {
       const FileReplay& f = replays[recording_of[i]];
-      const std::string shapes_path = *ShapesFileFor(f.path, o.shapes);
+      const std::string shapes_path = *oms::cli::FindShapesFile(f.path, o.shapes);
       cases.push_back({f.path, f.shape, &shape_files.at(shapes_path).at(f.shape), &recordings[i]});
       case_shapes.push_back(f.shape);
     }
