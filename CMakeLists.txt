@@ -99,3 +99,6 @@ configure_package_config_file(cmake/omsConfig.cmake.in ${PROJECT_BINARY_DIR}/oms
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/omsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/omsConfig.cmake ${PROJECT_BINARY_DIR}/omsConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/oms)
+
+# the replay viewer (issue 9, docs/viewer.md): its JavaScript bundle and the browser test, both optional
+include(${PROJECT_SOURCE_DIR}/web/CMakeLists.txt)
