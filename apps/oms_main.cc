@@ -17,6 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "oms/exploration/estimate.h"
+#include "oms/knowledge/estimate_store.h"
 #include "oms/mechanics/exact_limit_surface.h"
 #include "oms/mechanics/limit_surface_comparison.h"
 #include "oms/mechanics/pressure_distribution.h"
@@ -28,10 +30,12 @@
 #include "oms/sim/controlled_push.h"
 #include "oms/sim/fusion_bench.h"
 #include "oms/sim/jsonl_log.h"
+#include "oms/sim/monitor_bench.h"
 #include "oms/sim/random.h"
 #include "oms/sim/topple_slide_run.h"
 #include "oms/sim/truth_comparison.h"
 #include "oms/sim/world.h"
+#include "oms/viewer/replay_report.h"
 
 namespace {
 
@@ -260,7 +264,32 @@ void WithLog(const std::string& log_path, Run&& run) {
   std::filesystem::rename(tmp, log_path);
 }
 
-json Simulate(const std::string& path, const std::string& world, long long seed, const std::string& log_path) {
+// WithLog, then the self-contained HTML replay of the log when `html` is set (docs/viewer.md): the viewer bundle is
+// checked before the run, so a missing one fails at once; without --log the log goes to a temporary file next to
+// the report. Returns the report's path, or null.
+template <typename Run>
+json WithLogAndHtml(std::string log_path, const std::string& html, Run&& run) {
+  if (html.empty()) {
+    WithLog(log_path, run);
+    return nullptr;
+  }
+  const std::string bundle = oms::viewer::DefaultViewerBundlePath();
+  oms::viewer::LoadViewerBundle(bundle);
+  const bool temporary = log_path.empty();
+  if (temporary) log_path = html + ".log.jsonl";
+  WithLog(log_path, run);
+  try {
+    oms::viewer::WriteReplayReport(log_path, html, bundle);
+  } catch (...) {
+    if (temporary) std::filesystem::remove(log_path);
+    throw;
+  }
+  if (temporary) std::filesystem::remove(log_path);
+  return html;
+}
+
+json Simulate(const std::string& path, const std::string& world, long long seed, const std::string& log_path,
+              const std::string& html) {
   oms::sim::Scenario s = oms::sim::LoadScenario(path);
   if (!world.empty()) s.truth = oms::sim::ParseTruthKind(world);
   if (seed >= 0) s.seed = static_cast<std::uint64_t>(seed);
@@ -269,7 +298,7 @@ json Simulate(const std::string& path, const std::string& world, long long seed,
     // the controller drives the finger to the scenario's goal
     oms::sim::ControlledPushResult c;
     std::int64_t records = 0;
-    WithLog(log_path, [&](oms::sim::JsonlLog* log) {
+    const json report = WithLogAndHtml(log_path, html, [&](oms::sim::JsonlLog* log) {
       c = oms::sim::RunControlledScenario(s, log);
       records = log ? log->records() : 0;
     });
@@ -292,10 +321,11 @@ json Simulate(const std::string& path, const std::string& world, long long seed,
             {"contact_time_s", c.push_time_s},
             {"duration_s", c.duration_s},
             {"log", log_path.empty() ? json(nullptr) : json(log_path)},
-            {"log_records", records}};
+            {"log_records", records},
+            {"html", report}};
   }
   oms::sim::RunSummary r;
-  WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunScripted(s, log); });
+  const json report = WithLogAndHtml(log_path, html, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunScripted(s, log); });
   const double deg = 180.0 / std::numbers::pi;
   return {{"scenario", path},
           {"object", s.object.name},
@@ -311,7 +341,8 @@ json Simulate(const std::string& path, const std::string& world, long long seed,
           {"samples", {{"truth", r.truth_samples}, {"force", r.force_samples}, {"finger", r.finger_samples},
                        {"camera", r.camera_samples}}},
           {"log", log_path.empty() ? json(nullptr) : json(log_path)},
-          {"log_records", r.log_records}};
+          {"log_records", r.log_records},
+          {"html", report}};
 }
 
 // the three truths on the standard pushes: final poses and their differences
@@ -457,33 +488,94 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
   return j;
 }
 
+// Which object instance the simulator pushes and what the controller believes of it (--truth-seed, --db).
+struct BeliefOptions {
+  long long truth_seed = -1;  ///< >= 0: the truth is the catalog object drawn ±30 % (exploration::DrawExplorationTruth)
+  std::string db;             ///< non-empty: the belief takes the robot's own measurements from this knowledge base
+};
+
+struct Instance {
+  BoxParams truth;                                        // the simulated object (its offset hidden, see below)
+  Eigen::Vector2d true_cop_offset_m = Eigen::Vector2d::Zero();
+  BoxParams belief;                                       // what the controller starts from (before --mismatch)
+  bool belief_is_truth = true;                            // no --truth-seed, no --db: the historical behaviour
+  json sources = nullptr;                                 // with --db: where each believed value came from
+};
+
+Instance ResolveInstance(const std::string& object, const BeliefOptions& b) {
+  Instance in;
+  const BoxParams catalog = oms::models::ResolveObject(object);
+  in.truth = catalog;
+  if (b.truth_seed >= 0) {
+    in.truth = oms::exploration::DrawExplorationTruth(catalog, static_cast<std::uint64_t>(b.truth_seed));
+    // the drawn centre of mass is the exact world's hidden offset: the camera sees the box, not its pressure centre
+    in.true_cop_offset_m = in.truth.com_offset_m.head<2>() - catalog.com_offset_m.head<2>();
+    in.truth.com_offset_m = catalog.com_offset_m;
+  }
+  in.belief = catalog;
+  in.belief_is_truth = b.truth_seed < 0 && b.db.empty();
+  if (!b.db.empty()) {
+    if (!std::filesystem::exists(b.db)) throw std::invalid_argument("--db: no such knowledge base: " + b.db);
+    const auto store = oms::knowledge::EstimateStore::Open(b.db);
+    std::vector<oms::knowledge::ParamSource> sources;
+    in.belief = oms::knowledge::ApplyMeasured(catalog, store.Latest(catalog.name), &sources);
+    in.sources = json::object();
+    for (const auto& src : sources) in.sources[src.parameter] = {{"value", src.value}, {"source", src.source}};
+  }
+  return in;
+}
+
 json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
-                    bool arm, bool impedance, const std::string& estimator) {
+                    bool arm, bool impedance, const std::string& estimator, const BeliefOptions& belief,
+                    const std::string& html) {
   oms::sim::ControlledPushRequest q;
   q.task.estimator = oms::control::ParsePoseEstimator(estimator);
-  q.truth = oms::models::ResolveObject(object);
+  const Instance inst = ResolveInstance(object, belief);
+  q.truth = inst.truth;
+  q.true_cop_offset_m = inst.true_cop_offset_m;
   q.start = ParsePose(from, "--from");
   q.goal = ParsePose(to, "--to");
   q.world = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
   q.seed = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
-  q.believed = oms::sim::PerturbParams(q.truth, mismatch, q.seed);
+  q.believed = oms::sim::PerturbParams(inst.belief_is_truth ? q.truth : inst.belief, mismatch, q.seed);
   q.believed_uncertainty = mismatch;
   q.run_declined = force;
   q.arm = arm || impedance;
   q.arm_options.joint_impedance = impedance;
   oms::sim::ControlledPushResult r;
-  WithLog(log_path, [&](oms::sim::JsonlLog* log) { r = oms::sim::RunControlledPush(q, log); });
+  // the perturbation monitor watches the push alongside (its own filter; it changes nothing in the control) and
+  // its alerts go to the log and the report
+  oms::sim::MonitoredPush m;
+  const json report = WithLogAndHtml(log_path, html, [&](oms::sim::JsonlLog* log) {
+    m = oms::sim::RunMonitoredPush(q, oms::prediction::PoseFilterParams{},
+                                   oms::prediction::PerturbationMonitorParams{}, log);
+  });
+  r = m.push;
   json j = ControlledPushJson(q, r);
+  j["html"] = report;
+  json alerts = json::array();
+  for (const auto& a : m.alerts) {
+    alerts.push_back({{"t_s", a.alert.t_s},
+                      {"kind", oms::prediction::AlertKindName(a.alert.kind)},
+                      {"onset_s", a.alert.onset_stamp_s},
+                      {"size_mm", 1e3 * a.alert.size_m},
+                      {"size_deg", a.alert.size_rad * kDeg},
+                      {"confidence", a.alert.confidence}});
+  }
+  j["alerts"] = alerts;
   j["mismatch"] = mismatch;
   j["estimator"] = oms::control::ToString(q.task.estimator);
   j["log"] = log_path.empty() ? json(nullptr) : json(log_path);
+  j["truth_seed"] = belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr);
+  j["believed_sources"] = inst.sources;
   return j;
 }
 
 // a random trial of the control benchmark: start pose, and a goal 0.2–0.4 m away with a yaw within ±45° of the start
-oms::sim::ControlledPushRequest BenchTrial(const BoxParams& object, oms::sim::TruthKind world, std::uint64_t seed,
+oms::sim::ControlledPushRequest BenchTrial(const Instance& inst, oms::sim::TruthKind world, std::uint64_t seed,
                                            int trial, double mismatch, int pokes) {
+  const BoxParams& object = inst.truth;
   oms::sim::Rng rng(seed, 0x62656e6368000000ULL + static_cast<std::uint64_t>(trial));  // "bench" stream per trial
   oms::sim::ControlledPushRequest q;
   q.truth = object;
@@ -496,7 +588,8 @@ oms::sim::ControlledPushRequest BenchTrial(const BoxParams& object, oms::sim::Tr
   const double dyaw = (45.0 / kDeg) * (2.0 * rng.Uniform01() - 1.0);
   q.goal = oms::geometry::Pose2(q.start.x() + distance * std::cos(direction),
                                 q.start.y() + distance * std::sin(direction), q.start.theta() + dyaw);
-  q.believed = oms::sim::PerturbParams(object, mismatch, q.seed);
+  q.true_cop_offset_m = inst.true_cop_offset_m;
+  q.believed = oms::sim::PerturbParams(inst.belief_is_truth ? object : inst.belief, mismatch, q.seed);
   q.believed_uncertainty = mismatch;
   // strong pokes mid-push: the object jumps 10 mm in a random direction and turns by ±10°, 3 s apart from 6 s on
   // (the push starts about 2.5 s in and lasts 10–15 s)
@@ -521,15 +614,17 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 json BenchControl(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
-                  int threads, bool list_trials, int pokes, bool arm, bool impedance, const std::string& estimator) {
+                  int threads, bool list_trials, int pokes, bool arm, bool impedance, const std::string& estimator,
+                  const BeliefOptions& belief) {
   if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
-  const BoxParams p = oms::models::ResolveObject(object);
+  const Instance inst = ResolveInstance(object, belief);
+  const BoxParams& p = inst.truth;
   const auto kind = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
   const std::uint64_t s = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
   std::vector<oms::sim::ControlledPushRequest> reqs;
   if (pokes < 0 || pokes > 5) throw std::invalid_argument("--pokes must be in [0, 5]");
   for (int i = 0; i < trials; ++i) {
-    reqs.push_back(BenchTrial(p, kind, s, i, mismatch, pokes));
+    reqs.push_back(BenchTrial(inst, kind, s, i, mismatch, pokes));
     reqs.back().run_declined = true;  // push the declined ones anyway: is declining honest?
     reqs.back().arm = arm || impedance;
     reqs.back().arm_options.joint_impedance = impedance;
@@ -596,7 +691,9 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"final_error_mm", {{"median", Percentile(err_mm, 0.5)}, {"p95", Percentile(err_mm, 0.95)}}},
             {"final_error_deg", {{"median", Percentile(err_deg, 0.5)}, {"p95", Percentile(err_deg, 0.95)}}},
             {"duration_s", {{"median", Percentile(dur, 0.5)}}},
-            {"threads", n_threads}};
+            {"threads", n_threads},
+            {"truth_seed", belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr)},
+            {"believed_sources", inst.sources}};
   if (list_trials) j["trial_results"] = list;
   return j;
 }
@@ -741,11 +838,17 @@ int main(int argc, char** argv) {
   push->add_option("--mismatch", push_mismatch, "perturb each believed parameter by up to ±F, relative (default 0)")
       ->check(CLI::Range(0.0, 0.99));
   push->add_option("--log", push_log, "write the run as JSON Lines to this file");
+  std::string push_html;
+  push->add_option("--html", push_html, "with --from/--to: write a self-contained HTML replay of the run (docs/viewer.md)");
   push->add_flag("--force", push_force, "push even if the feasibility check declines the goal");
   bool push_arm = false;
   push->add_flag("--arm", push_arm, "with --from/--to: push through the simulated arm (VFclik IK, force from joint torques)");
   bool push_impedance = false;
   push->add_flag("--impedance", push_impedance, "with --from/--to: through the arm with joint impedance (the contact deflects it); implies --arm");
+  BeliefOptions push_belief;
+  push->add_option("--truth-seed", push_belief.truth_seed, "with --from/--to: the simulated object is the catalog's drawn ±30 % (mass, friction) with a hidden centre-of-pressure offset, seeded (as `oms explore --seed`)")
+      ->check(CLI::NonNegativeNumber);
+  push->add_option("--db", push_belief.db, "with --from/--to: believe the robot's own measurements stored in this knowledge base (`oms explore --save`) over the catalog");
   std::string push_estimator = "filter";
   push->add_option("--estimator", push_estimator, "with --from/--to: the pose estimate the law runs on: tracker (complementary filter), filter (Kalman fusion) or camera (believe each frame, predict in between)")
       ->check(CLI::IsMember({"tracker", "filter", "camera"}));
@@ -758,6 +861,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ellipsoid", "exact", "mujoco"}));
   simulate->add_option("--seed", seed, "random seed (default: the scenario's)")->check(CLI::NonNegativeNumber);
   simulate->add_option("--log", log_path, "write the run as JSON Lines to this file");
+  std::string simulate_html;
+  simulate->add_option("--html", simulate_html, "write a self-contained HTML replay of the run (docs/viewer.md)");
   simulate->add_flag("--json", as_json, "print one JSON object");
 
   auto* bench = app.add_subcommand("bench", "figures: compare the simulator's truths on standard pushes");
@@ -787,6 +892,10 @@ int main(int argc, char** argv) {
   std::string bench_estimator = "filter";
   bench->add_option("--estimator", bench_estimator, "control: the pose estimate the law runs on: tracker, filter or camera")
       ->check(CLI::IsMember({"tracker", "filter", "camera"}));
+  BeliefOptions bench_belief;
+  bench->add_option("--truth-seed", bench_belief.truth_seed, "control: the simulated object is the catalog's drawn ±30 % with a hidden centre-of-pressure offset, seeded (as `oms explore --seed`)")
+      ->check(CLI::NonNegativeNumber);
+  bench->add_option("--db", bench_belief.db, "control: believe the robot's own measurements stored in this knowledge base over the catalog");
   std::string bench_plot;
   bench->add_option("--plot", bench_plot, "fusion: write trial 0's position error over time as an SVG plot to this file");
   bench->add_flag("--json", as_json, "print one JSON object");
@@ -854,7 +963,7 @@ int main(int argc, char** argv) {
                                                  bench_threads, bench_plot)
           : bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                    bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
-                                                   bench_estimator)
+                                                   bench_estimator, bench_belief)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -863,7 +972,7 @@ int main(int argc, char** argv) {
     } else if (*reach) {
       out = Reach(reach_target, reach_obstacles, reach_urdf);
     } else if (*simulate) {
-      out = Simulate(scenario_path, world, seed, log_path);
+      out = Simulate(scenario_path, world, seed, log_path, simulate_html);
     } else {
       const BoxModel model(oms::models::ResolveObject(object));
       if (*describe) {
@@ -878,7 +987,7 @@ int main(int argc, char** argv) {
       } else if (*push && (!push_from.empty() || !push_to.empty())) {
         if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
-                             push_arm, push_impedance, push_estimator);
+                             push_arm, push_impedance, push_estimator, push_belief, push_html);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

@@ -96,7 +96,13 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     task_params.filter.bias_prior_std_m = 1e-5;
     task_params.filter.yaw_bias_prior_std_rad = 1e-5;
   }
-  control::PushTask task(believed, q.goal, task_params);
+  // the camera reports the truth's frame O_t (the box, when its centre of pressure is hidden); the controller's
+  // model has its O_b at the believed centre of pressure: camera poses and the goal are re-expressed in O_b,
+  // X_WOb = X_WOt · X_OtOb (axes aligned, X_OtOb = the believed minus the truth's own centre-of-mass offset)
+  const Eigen::Vector2d d_OtOb = (q.believed.com_offset_m - s.object.com_offset_m).head<2>();
+  const geometry::Pose2 X_OtOb(d_OtOb.x(), d_OtOb.y(), 0.0);
+  const bool reexpress = !d_OtOb.isZero();
+  control::PushTask task(believed, q.goal * X_OtOb, task_params);
   // the log's header names the goal (a replay draws it)
   Scenario logged = s;
   logged.goal = q.goal;
@@ -133,10 +139,12 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   while (!task.done() && !world.done()) {
     const Eigen::Vector3d v_cmd = task.Update(world.time(), readings.force, readings.finger, readings.camera);
     readings = step_world(v_cmd);
+    if (reexpress && readings.camera) readings.camera->X_WO = readings.camera->X_WO * X_OtOb;
     if (q.observer) q.observer(world, readings, task);
-    if (log != nullptr && readings.finger) {
-      // the estimate the law runs on, at the finger sensor's rate: what a replay shows next to truth and camera
-      const geometry::Pose2& X = task.estimate();
+    if (log != nullptr && readings.finger && task.estimate_ready()) {
+      // the estimate the law runs on, at the finger sensor's rate, in the camera's frame: what a replay shows next
+      // to truth and camera
+      const geometry::Pose2 X = reexpress ? task.estimate() * X_OtOb.Inverse() : task.estimate();
       log->Begin(world.time(), "estimate").Field("x_m", X.x()).Field("y_m", X.y()).Field("yaw_rad", X.theta())
           .Field("estimator", control::ToString(task_params.estimator)).Field("phase", control::ToString(task.phase()))
           .End();

@@ -214,8 +214,14 @@ MonitorFigures EmptyFigures(const std::string& name) {
 }  // namespace
 
 MonitoredPush RunMonitoredPush(ControlledPushRequest q, const prediction::PoseFilterParams& filter_params,
-                               const prediction::PerturbationMonitorParams& monitor_params) {
+                               const prediction::PerturbationMonitorParams& monitor_params, JsonlLog* log) {
   MonitoredPush out;
+  const auto record = [&](double t_s, const prediction::Alert& a) {
+    if (log == nullptr) return;
+    log->Begin(t_s, "alert").Field("kind", prediction::AlertKindName(a.kind)).Field("onset_s", a.onset_stamp_s)
+        .Field("size_m", a.size_m).Field("size_rad", a.size_rad).Field("confidence", a.confidence)
+        .Field("frames", a.frames).End();
+  };
   const models::BoxModel believed(q.believed);
   prediction::PoseFilter filter(believed, filter_params);
   prediction::PerturbationMonitor monitor(monitor_params);
@@ -250,6 +256,7 @@ MonitoredPush RunMonitoredPush(ControlledPushRequest q, const prediction::PoseFi
       }
       if (const auto alert = monitor.OnCamera(inn, world.time())) {
         out.alerts.push_back({*alert, out.frame_stamps_s.size() - 1});
+        record(world.time(), *alert);
         // the estimate jumps with the object; a re-seed already did
         if (alert->kind == prediction::AlertKind::kPerturbation && !alert->filter_reseeded) {
           filter.ApplyJump(alert->jump, alert->jump_covariance);
@@ -261,10 +268,11 @@ MonitoredPush RunMonitoredPush(ControlledPushRequest q, const prediction::PoseFi
       filter.Propagate(in);
       if (const auto alert = monitor.OnContact(in.t_s, in.touching, task.phase() == control::TaskPhase::kPush)) {
         out.alerts.push_back({*alert, out.frame_stamps_s.empty() ? 0 : out.frame_stamps_s.size() - 1});
+        record(world.time(), *alert);
       }
     }
   };
-  out.push = RunControlledPush(q);
+  out.push = RunControlledPush(q, log);
   return out;
 }
 

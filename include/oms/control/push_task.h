@@ -171,6 +171,8 @@ class PushTask {
   double push_time_s() const { return push_time_s_; }
   /// Whether the last force reading, tare removed, said touch (|f − tare| above touch_force_N).
   bool touching() const { return touching_; }
+  /// The estimate the law runs on has been initialized (by the first camera frame): before, estimate() means nothing.
+  bool estimate_ready() const { return EstimatorReady(); }
   /// The force sensor's tare, averaged while the finger was surely free [N, W].
   const Eigen::Vector3d& force_tare_N() const { return tare_N_; }
 

@@ -23,6 +23,9 @@ models::BoxParams PerturbParams(const models::BoxParams& truth, double mismatch,
 /// O in W) in the world `world`, by a controller that believes `believed`.
 struct ControlledPushRequest {
   models::BoxParams truth;
+  /// What the controller believes. Its com_offset_m may differ from the truth's: the camera reports the truth's
+  /// frame O (with a hidden offset, the box's centre), the controller's model has O at the believed centre of
+  /// pressure, so camera poses and the goal are re-expressed in it (the offsets' difference, axes aligned).
   models::BoxParams believed;
   /// How uncertain the believed parameters are (relative, like PerturbParams' F): sets the tracker's prior on the
   /// size error of the pushed face (F × the larger half-size / √3, the std of a uniform error), at least 0.1 mm.

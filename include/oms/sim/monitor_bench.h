@@ -61,8 +61,10 @@ struct MonitoredPush {
 
 /// Runs `request` (its observer is replaced) with a filter believing request.believed.
 /// @throws what RunControlledPush and PoseFilter throw.
+/// With `log`: the push is logged (RunControlledPush) and every alert is written into the same log when it is
+/// raised, as {"t", "stream":"alert", "kind", "onset_s", "size_m", "size_rad", "confidence", "frames"}.
 MonitoredPush RunMonitoredPush(ControlledPushRequest request, const prediction::PoseFilterParams& filter,
-                               const prediction::PerturbationMonitorParams& monitor);
+                               const prediction::PerturbationMonitorParams& monitor, JsonlLog* log = nullptr);
 
 /// One displacement the bench injects (known to the bench only).
 struct InjectedPerturbation {
