@@ -24,6 +24,8 @@ struct MonitorBenchCli {
   int threads = 0;
   int perturbations = 3;
   double mismatch = 0.2;
+  double model_error = std::nan("");      // the monitor's filter: PoseFilterParams::model_error (NaN: its default)
+  double false_alarm = std::nan("");      // PerturbationMonitorParams::false_alarm_per_frame (NaN: its default)
 };
 
 // NaN (no detections) prints as null, not as a number JSON cannot hold
@@ -89,6 +91,8 @@ json RunBenchMonitor(const MonitorBenchCli& cli) {
   o.threads = cli.threads;
   o.perturbations_per_trial = cli.perturbations;
   o.mismatch = cli.mismatch;
+  if (std::isfinite(cli.model_error)) o.filter.model_error = cli.model_error;
+  if (std::isfinite(cli.false_alarm)) o.monitor.false_alarm_per_frame = cli.false_alarm;
   const oms::sim::MonitorBenchResult r = oms::sim::RunMonitorBench(o);
   json j = FiguresJson(r.all);
   j.erase("object");
@@ -96,6 +100,8 @@ json RunBenchMonitor(const MonitorBenchCli& cli) {
   j["seed"] = o.seed;
   j["trials_per_object"] = o.trials;
   j["mismatch"] = o.mismatch;
+  j["model_error"] = o.filter.model_error;
+  j["false_alarm_per_frame"] = o.monitor.false_alarm_per_frame;
   j["perturbations_per_trial"] = o.perturbations_per_trial;
   j["threads"] = r.threads;
   j["step_threshold_chi2"] = r.step_threshold;
@@ -132,6 +138,10 @@ const bool registered = oms::cli::RegisterCommand([](CLI::App& app, bool& as_jso
   cmd->add_option("--threads", cli->threads, "worker threads (default: all cores)");
   cmd->add_option("--perturbations", cli->perturbations, "displacements per perturbed push, 0–4 (default 3)");
   cmd->add_option("--mismatch", cli->mismatch, "believed parameters off by up to ±F (default 0.2)");
+  cmd->add_option("--model-error", cli->model_error,
+                  "the monitor's filter: relative model error of the predicted motion (default: the filter's)");
+  cmd->add_option("--false-alarm", cli->false_alarm,
+                  "false perturbation alerts per camera frame the thresholds allow (default: the monitor's)");
   cmd->add_flag("--json", as_json, "print one JSON object");
   return std::pair<CLI::App*, oms::cli::CommandRunner>(cmd, [cli] { return RunBenchMonitor(*cli); });
 });
