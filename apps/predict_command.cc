@@ -20,6 +20,7 @@
 #include "oms/geometry/polygon.h"
 #include "oms/prediction/mit_push_file.h"
 #include "oms/prediction/push_replay.h"
+#include "oms/viewer/replay_report.h"
 
 namespace {
 
@@ -88,7 +89,62 @@ struct PredictOptions {
   int grid_cells = PushReplayParams{}.grid_cells;
   double max_step_mm = PushReplayParams{}.max_step_m * 1e3;
   bool calibrate = false;
+  std::string html;  // non-empty: an HTML replay per evaluated file (predicted vs measured paths)
 };
+
+// FILE.html → FILE-<i>.html (several reports from one --html)
+std::string IndexedPath(const std::string& path, std::size_t i) {
+  const std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + "-" + std::to_string(i) + p.extension().string())).string();
+}
+
+// one recorded push as an oms log the viewer reads (docs/viewer.md): the measured poses as the camera stream, the
+// replay's predicted path as the estimate stream, the pusher as the finger, the outline in the header
+void WriteRecordedPushLog(const std::string& path, const std::string& source, const std::string& shape,
+                          const oms::geometry::Polygon& outline_O, const oms::prediction::PushRecording& rec,
+                          const PushReplayResult& r, double pusher_radius_m) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("--html: cannot write " + path);
+  json outline = json::array();
+  Eigen::Vector2d lo = outline_O.vertices().front(), hi = lo;
+  for (const auto& v : outline_O.vertices()) {
+    outline.push_back({v.x(), v.y()});
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const json header = {{"type", "header"},
+                       {"scenario", source},
+                       {"object", shape},
+                       {"truth", "recorded (MIT push dataset)"},
+                       {"object_outline_m", outline},
+                       {"object_lx_m", hi.x() - lo.x()},
+                       {"object_ly_m", hi.y() - lo.y()},
+                       {"object_lz_m", 0.013},
+                       {"finger_radius_m", pusher_radius_m},
+                       {"finger_height_m", 0.0065},
+                       {"x0_m", r.X_WO_start.x()},
+                       {"y0_m", r.X_WO_start.y()},
+                       {"yaw0_rad", r.X_WO_start.theta()},
+                       {"t0_unix_s", std::min(rec.t_pusher_s.front(), rec.t_object_s.front())}};
+  out << header.dump() << "\n";
+  // the dataset's clock is absolute (Unix time): the replay's starts at the recording's first sample
+  const double t0 = std::min(rec.t_pusher_s.front(), rec.t_object_s.front());
+  for (std::size_t i = 0; i < rec.p_WP.size(); ++i) {
+    out << json{{"t", rec.t_pusher_s[i] - t0}, {"stream", "finger"}, {"x_m", rec.p_WP[i].x()}, {"y_m", rec.p_WP[i].y()},
+                {"z_m", 0.0065}}.dump() << "\n";
+  }
+  for (std::size_t i = 0; i < rec.X_WO.size(); ++i) {
+    out << json{{"t", rec.t_object_s[i] - t0}, {"stream", "camera"}, {"stamp_s", rec.t_object_s[i] - t0},
+                {"x_m", rec.X_WO[i].x()}, {"y_m", rec.X_WO[i].y()}, {"yaw_rad", rec.X_WO[i].theta()}}.dump() << "\n";
+  }
+  for (std::size_t i = 0; i < r.path_t_s.size(); ++i) {
+    out << json{{"t", r.path_t_s[i] - t0}, {"stream", "estimate"}, {"x_m", r.path_X_WO[i].x()},
+                {"y_m", r.path_X_WO[i].y()}, {"yaw_rad", r.path_X_WO[i].theta()}, {"source", "predicted"}}.dump()
+        << "\n";
+  }
+  out.flush();
+  if (!out) throw std::runtime_error("--html: write failed on " + path);
+}
 
 std::vector<double> CalibrationGrid() {
   // μ_finger from 0 to 0.6 in steps of 0.025: spans the dataset paper's 0.25 with room either side
@@ -105,7 +161,11 @@ json RunPredict(const PredictOptions& o) {
   params.grid_cells = o.grid_cells;
   params.max_step_m = o.max_step_mm * 1e-3;
   params.min_step_m = std::min(params.min_step_m, params.max_step_m);
+  params.record_path = !o.html.empty();
   params.Validate();
+  // --html: the viewer bundle first, so a missing one fails before the replays
+  const std::string bundle = o.html.empty() ? std::string() : oms::viewer::DefaultViewerBundlePath();
+  if (!o.html.empty()) oms::viewer::LoadViewerBundle(bundle);
 
   // each file: its shapes file (loaded once per path; a bad one fails only the files that need it), then the replay
   std::map<std::string, std::map<std::string, oms::geometry::Polygon>> shape_files;
@@ -177,6 +237,31 @@ json RunPredict(const PredictOptions& o) {
   AddSummaries(out, shapes, results);
   out["files"] = files;
 
+  if (!o.html.empty()) {
+    // one report per evaluated file: FILE itself for one, FILE-<i> (i: the file's place in the list) for several
+    json reports = json::array();
+    for (std::size_t i = 0; i < replays.size(); ++i) {
+      const FileReplay& f = replays[i];
+      if (!f.result) continue;
+      const std::string html = results.size() == 1 ? o.html : IndexedPath(o.html, i);
+      const std::string log = html + ".log.jsonl";
+      const std::string shapes_path = *oms::cli::FindShapesFile(f.path, o.shapes);
+      const auto rec = oms::prediction::RecordingFromMitFile(oms::prediction::ReadMitPushFile(f.path));
+      try {
+        WriteRecordedPushLog(log, f.path, f.shape, shape_files.at(shapes_path).at(f.shape), rec, *f.result,
+                             params.pusher_radius_m);
+        oms::viewer::WriteReplayReport(log, html, bundle);
+      } catch (...) {
+        std::filesystem::remove(log);
+        throw;
+      }
+      std::filesystem::remove(log);
+      out["files"][i]["html"] = html;
+      reports.push_back(html);
+    }
+    out["html"] = reports;
+  }
+
   if (o.calibrate) {
     // grid search of μ_finger on all evaluated files, and leave-one-out: each file predicted at the μ chosen on
     // the others (docs/replay.md)
@@ -222,6 +307,9 @@ const bool registered = oms::cli::RegisterCommand([](CLI::App& app, bool& as_jso
   cmd->add_option("--max-step-mm", options->max_step_mm, "longest replay step of the pusher path [mm]");
   cmd->add_flag("--calibrate", options->calibrate,
                 "also grid-search mu_finger on these files and report leave-one-out errors");
+  cmd->add_option("--html", options->html,
+                  "write an HTML replay of each evaluated file, predicted vs measured path (several files: "
+                  "FILE-<i>.html, i its place in the list)");
   cmd->add_flag("--json", as_json, "print one JSON object");
   return std::pair<CLI::App*, oms::cli::CommandRunner>(cmd, [options] { return RunPredict(*options); });
 });

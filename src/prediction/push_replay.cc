@@ -271,6 +271,10 @@ PushReplayResult PushReplayModel::Replay(const PushRecording& rec) const {
   const std::size_t first = Segment(rec.t_pusher_s, out.t_start_s) + 1;
   Eigen::Vector2d p_last_W = p_WP_start;
   const Eigen::Vector2d p_WP_end = PusherAt(rec, out.t_end_s);
+  if (params_.record_path) {
+    out.path_t_s.push_back(out.t_start_s);
+    out.path_X_WO.push_back(X_WO);
+  }
   for (std::size_t i = first; i <= rec.p_WP.size(); ++i) {
     const bool last = i == rec.p_WP.size() || rec.t_pusher_s[i] >= out.t_end_s;
     const Eigen::Vector2d& q_W = last ? p_WP_end : rec.p_WP[i];
@@ -283,6 +287,10 @@ PushReplayResult PushReplayModel::Replay(const PushRecording& rec) const {
     }
     out.pusher_path_m += length;
     p_last_W = q_W;
+    if (params_.record_path) {
+      out.path_t_s.push_back(last ? out.t_end_s : rec.t_pusher_s[i]);
+      out.path_X_WO.push_back(X_WO);
+    }
     if (last) break;
   }
 

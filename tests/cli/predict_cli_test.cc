@@ -58,6 +58,28 @@ TEST(predict_cli, ReplaysRealFilesAndReportsABrokenOneWithoutFailing) {
                    j["files"][0]["final_error_mm"].get<double>());
 }
 
+// --html: one report per evaluated file, with the predicted path as the estimate stream next to the measured poses
+TEST(predict_cli, HtmlReportsThePredictedAndMeasuredPathsPerFile) {
+  const std::string good = kData + "/abs/motion_surface=abs_shape=rect1_a=0_v=75_i=2.000_s=0.800_t=0.698.h5";
+  if (!std::filesystem::exists(good)) GTEST_SKIP() << "no MIT push sample";
+  const std::filesystem::path bundle = std::filesystem::path(OMS_CLI).parent_path() / ".." / "share" / "oms" / "viewer.js";
+  if (!std::filesystem::exists(bundle)) GTEST_SKIP() << "no viewer bundle (scripts/install-web.sh)";
+  const std::string html = Scratch("mit.html");
+  std::filesystem::remove(html);
+  const CliRun r = Oms("predict " + Quote(good) + " --html " + Quote(html) + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["html"].size(), 1u);
+  EXPECT_EQ(j["html"][0], html);
+  EXPECT_EQ(j["files"][0]["html"], html);
+  std::ifstream in(html);
+  const std::string page((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_GT(page.size(), 100000u);  // the bundle and the data are inside
+  EXPECT_THAT(page, HasSubstr("object_outline_m"));
+  EXPECT_THAT(page, HasSubstr("recorded (MIT push dataset)"));
+  EXPECT_FALSE(std::filesystem::exists(html + ".log.jsonl"));  // the intermediate log is gone
+}
+
 TEST(predict_cli, NoEvaluableFileIsOneErrorLineAndExitOne) {
   const std::string broken = Scratch("motion_surface=abs_shape=rect1_only.h5");
   std::ofstream(broken) << "garbage";

@@ -71,6 +71,8 @@ struct PushReplayParams {
   /// kick the object. A deeper start is an error.
   bool absorb_initial_penetration = true;
   double max_initial_penetration_m = 3e-3;
+  /// Keep the predicted pose at the start and after every pusher sample (PushReplayResult::path_*), for plots.
+  bool record_path = false;
 
   /// @throws std::invalid_argument naming the field unless 0 ≤ mu_finger ≤ mu_finger_static, radius ≥ 0, 0 < min_step ≤ max_step,
   ///         grid_cells ≥ 4, max_initial_penetration_m ≥ 0, all finite.
@@ -96,6 +98,9 @@ struct PushReplayResult {
   int pushing_steps = 0;                     ///< steps in which the rod moved the object
   int slipping_steps = 0;                    ///< pushing steps with the rod sliding along the outline
   int unconverged_steps = 0;                 ///< steps whose exact solve reported no convergence
+  /// with PushReplayParams::record_path: the predicted pose X_WO at t_start_s and after each pusher sample [s]
+  std::vector<double> path_t_s;
+  std::vector<geometry::Pose2> path_X_WO;
 };
 
 /// The quasi-static replay of a round pusher on a flat object: given the first measured object pose and the recorded
