@@ -184,4 +184,17 @@ void KinematicChain::CalcPoseAndJacobian(const Eigen::VectorXd& q, Eigen::Isomet
   J_W.bottomRows<3>().noalias() = R_WR * impl_->J_kdl.data.bottomRows<3>();
 }
 
+void KinematicChain::CalcSegmentOrigins(const Eigen::VectorXd& q, std::vector<Eigen::Vector3d>& p_W) const {
+  impl_->CheckSize(q);
+  impl_->q_kdl.data = q;
+  const int segments = static_cast<int>(impl_->chain.getNrOfSegments());
+  p_W.resize(static_cast<std::size_t>(segments) + 1);
+  p_W[0] = impl_->X_WR.translation();
+  for (int i = 1; i <= segments; ++i) {
+    KDL::Frame F_RS;
+    impl_->fk->JntToCart(impl_->q_kdl, F_RS, i);  // the frame at the end of segment i
+    p_W[static_cast<std::size_t>(i)] = impl_->X_WR * impl_->ToIsometry(F_RS).translation();
+  }
+}
+
 }  // namespace oms::robot

@@ -135,12 +135,19 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     return r;
   };
   std::int64_t push_steps = 0, slip_steps = 0;
+  std::vector<Eigen::Vector3d> arm_points_W;  // logged arm drawing (joint origins)
   Readings readings;
   while (!task.done() && !world.done()) {
     const Eigen::Vector3d v_cmd = task.Update(world.time(), readings.force, readings.finger, readings.camera);
     readings = step_world(v_cmd);
     if (reexpress && readings.camera) readings.camera->X_WO = readings.camera->X_WO * X_OtOb;
     if (q.observer) q.observer(world, readings, task);
+    if (log != nullptr && arm && readings.camera) {
+      // the arm's joint origins at the camera's rate, in the simulator's W (table top at z = 0)
+      arm->arm().CalcSegmentOrigins(arm->q(), arm_points_W);
+      for (auto& p : arm_points_W) p.z() -= kArmTableHeight_m;
+      log->Begin(world.time(), "arm").Points3("points_m", arm_points_W.front().data(), arm_points_W.size()).End();
+    }
     if (log != nullptr && readings.finger && task.estimate_ready()) {
       // the estimate the law runs on, at the finger sensor's rate, in the camera's frame: what a replay shows next
       // to truth and camera

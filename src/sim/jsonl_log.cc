@@ -66,6 +66,21 @@ JsonlLog& JsonlLog::Field(std::string_view key, double value) {
   return *this;
 }
 
+JsonlLog& JsonlLog::Points3(std::string_view key, const double* xyz, std::size_t count) {
+  Key(key);
+  line_ += '[';
+  for (std::size_t i = 0; i < count; ++i) {
+    line_ += i == 0 ? "[" : ",[";
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (k > 0) line_ += ',';
+      Number(xyz[3 * i + k]);
+    }
+    line_ += ']';
+  }
+  line_ += ']';
+  return *this;
+}
+
 JsonlLog& JsonlLog::Field(std::string_view key, std::int64_t value) {
   Key(key);
   char buf[24];

@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -60,6 +61,29 @@ TEST(KinematicChainTest, StraightArmPointsUpWithThePublishedLengths) {
   const auto tip = KinematicChain::FromUrdfFile(kUrdf, ArmToFingertip(0.0, 0.0));
   ASSERT_EQ(tip.num_joints(), 7);
   EXPECT_NEAR(tip.CalcPose(Eigen::VectorXd::Zero(7)).translation().z(), 1.178 + 0.06 + 0.1408, 1e-12);
+}
+
+// the segment origins of a drawing: the root first, the tip pose's origin last; a straight arm is a vertical line
+// whose heights grow to the published flange height
+TEST(KinematicChainTest, SegmentOriginsRunFromTheRootToTheTip) {
+  auto chain = KinematicChain::FromUrdfFile(kUrdf, ArmToFlange());
+  Eigen::Isometry3d X_WR = Eigen::Isometry3d::Identity();
+  X_WR.translation() = Eigen::Vector3d(0.1, -0.2, 0.85);
+  chain.set_X_WR(X_WR);
+  std::vector<Eigen::Vector3d> p_W;
+  chain.CalcSegmentOrigins(Eigen::VectorXd::Zero(7), p_W);
+  ASSERT_GE(p_W.size(), 8u);
+  EXPECT_NEAR((p_W.front() - X_WR.translation()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((p_W.back() - chain.CalcPose(Eigen::VectorXd::Zero(7)).translation()).norm(), 0.0, 1e-12);
+  for (std::size_t i = 1; i < p_W.size(); ++i) {
+    EXPECT_NEAR(p_W[i].x(), 0.1, 1e-12);
+    EXPECT_GE(p_W[i].z(), p_W[i - 1].z() - 1e-12);
+  }
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
+  q(3) = M_PI / 2;
+  chain.CalcSegmentOrigins(q, p_W);
+  EXPECT_NEAR((p_W.back() - chain.CalcPose(q).translation()).norm(), 0.0, 1e-12);
+  EXPECT_THROW(chain.CalcSegmentOrigins(Eigen::VectorXd::Zero(3), p_W), std::invalid_argument);
 }
 
 TEST(KinematicChainTest, JacobianMatchesFiniteDifferencesOfTheMountedPose) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "oms/models/object_catalog.h"
 #include "oms/sim/scenario.h"
@@ -87,6 +88,38 @@ TEST(ControlledPush, TheObserverSeesOnlyTheRealPush) {
   EXPECT_EQ(backwards, 0);
   // one call per step of the push; the 200 settling steps after it are not observed
   EXPECT_NEAR(calls, std::lround(r.duration_s / 1e-3) - 200, 1);
+}
+
+// pushed through the arm, the log carries its drawing: joint origins from the base to the fingertip, the last one
+// on the world's finger (the arm's table top is at z = 0.85 m, the log's at 0)
+TEST(ControlledPush, TheArmIsLoggedAsItsJointOrigins) {
+  ControlledPushRequest q = Request("ice-tea", Pose2(0.96, -0.28, 0.0), Pose2(0.7, -0.12, 0.0), TruthKind::kEllipsoid);
+  q.arm = true;
+  q.check_feasibility = false;
+  q.task.time_limit_s = 4.0;
+  std::stringstream buffer;
+  JsonlLog log(buffer);
+  RunControlledPush(q, &log);
+  std::string line;
+  int arms = 0;
+  double worst_m = 0.0;
+  Eigen::Vector3d finger = Eigen::Vector3d::Constant(std::nan(""));
+  while (std::getline(buffer, line)) {
+    const auto r = nlohmann::json::parse(line);
+    if (r.value("stream", "") == "truth") {
+      finger = Eigen::Vector3d(r["finger_x_m"].get<double>(), r["finger_y_m"].get<double>(), r["finger_z_m"].get<double>());
+    } else if (r.value("stream", "") == "arm") {
+      ++arms;
+      ASSERT_GE(r["points_m"].size(), 8u);
+      const auto& tip = r["points_m"].back();
+      const Eigen::Vector3d p(tip[0].get<double>(), tip[1].get<double>(), tip[2].get<double>());
+      worst_m = std::max(worst_m, (p - finger).norm());
+      EXPECT_GT(r["points_m"][0][2].get<double>(), -0.9);  // the base, below the table top
+    }
+  }
+  EXPECT_GT(arms, 30);         // 15 per second over the push
+  // the drawn tip is where the finger is, to the world finger's own velocity lag behind the arm (2.4 mm measured)
+  EXPECT_LT(worst_m, 0.005);
 }
 
 // a pure rotation in place: with ideal sensors a tight planned loop does it (the own model and the world agree);

@@ -39,6 +39,23 @@ TEST(JsonlLog, WritesOneParsableObjectPerLineAndRoundTripsDoubles) {
   EXPECT_FALSE(std::getline(in, line));
 }
 
+TEST(JsonlLog, PointsAreAnArrayOfTriples) {
+  std::ostringstream out;
+  JsonlLog log(out);
+  const double xyz[6] = {0.1, 0.2, 0.3, -1.0, 0.0, 2.5};
+  log.Begin(0.5, "arm").Points3("points_m", xyz, 2).End();
+  log.Begin(0.6, "arm").Points3("points_m", xyz, 0).End();
+  std::istringstream in(out.str());
+  std::string line;
+  std::getline(in, line);
+  const auto r = nlohmann::json::parse(line);
+  ASSERT_EQ(r["points_m"].size(), 2u);
+  EXPECT_EQ(r["points_m"][0][1].get<double>(), 0.2);
+  EXPECT_EQ(r["points_m"][1][2].get<double>(), 2.5);
+  std::getline(in, line);
+  EXPECT_TRUE(nlohmann::json::parse(line)["points_m"].empty());
+}
+
 TEST(JsonlLog, FailedStreamIsAnError) {
   std::ostringstream out;
   out.setstate(std::ios::badbit);

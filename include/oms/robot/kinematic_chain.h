@@ -58,6 +58,10 @@ class KinematicChain {
   /// Tip pose and the Jacobian J_W (6 × n, expressed in W, reference point at T): V_WT_W = J_W q̇.
   /// J_W must already have n columns (it is not resized, so the call does not allocate).
   void CalcPoseAndJacobian(const Eigen::VectorXd& q, Eigen::Isometry3d& X_WT, Jacobian& J_W) const;
+  /// The origins of the root R and of every segment's end frame, root to tip, in W [m] (num_segments() + 1 points:
+  /// what a drawing of the arm connects). `p_W` is resized (allocates; for logs and displays, not control loops).
+  /// @throws std::invalid_argument on a size mismatch of q.
+  void CalcSegmentOrigins(const Eigen::VectorXd& q, std::vector<Eigen::Vector3d>& p_W) const;
 
  struct Impl;  ///< the KDL chain, its solvers and workspaces (opaque: KDL stays out of the public headers)
   explicit KinematicChain(std::unique_ptr<Impl> impl);

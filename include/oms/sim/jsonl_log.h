@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <ostream>
 #include <string>
@@ -25,6 +26,8 @@ class JsonlLog {
   JsonlLog& Field(std::string_view key, bool value);
   JsonlLog& Field(std::string_view key, std::string_view value);
   JsonlLog& Field(std::string_view key, const char* value) { return Field(key, std::string_view(value)); }
+  /// An array of `count` points of three numbers each, [[x, y, z], …], from `xyz` (3·count doubles, point-major).
+  JsonlLog& Points3(std::string_view key, const double* xyz, std::size_t count);
   /// Writes the line; @throws std::runtime_error if the stream failed (disk full, closed pipe).
   void End();
 
