@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -104,7 +105,24 @@ json RunExplore(const ExploreCli& o) {
   finger.repetitions = o.repeat;
   finger.seed = seed;
   finger.world = world;
-  const oms::exploration::FingerFrictionEstimates ff = oms::exploration::MeasureFingerFriction(catalog, truth, finger);
+  oms::exploration::FingerFrictionEstimates ff;
+  if (world == oms::sim::TruthKind::kMujoco) {
+    // MuJoCo has one friction coefficient per contact pair and its soft contact creeps before the cone's edge:
+    // the angled push misreads both finger coefficients there (docs/exploration_finger.md) — say so, no number
+    const char* why = "the mujoco world has one soft-contact friction coefficient: the angled push cannot read the "
+                      "finger's static and kinetic friction there (use --world exact)";
+    ff.mu_static = oms::exploration::Unmeasurable("mu_finger_static", "press-slide", why);
+    ff.mu_kinetic = oms::exploration::Unmeasurable("mu_finger_kinetic", "press-slide", why);
+  } else {
+    ff = oms::exploration::MeasureFingerFriction(catalog, truth, finger);
+  }
+  oms::exploration::TableFrictionEstimates table_friction = tf;
+  if (world == oms::sim::TruthKind::kMujoco) {
+    // one coefficient: the break-away peak is the kinetic one, μ_s cannot be told from μ_k
+    table_friction.mu_static = oms::exploration::Unmeasurable(
+        "mu_table_static", tf.mu_static.method,
+        "the mujoco world has one table friction coefficient (kinetic): no break-away peak to read (use --world exact)");
+  }
   const oms::exploration::CopOffsetEstimates cop = oms::exploration::MeasureCopOffset(catalog, truth, finger);
 
   json out = {{"object", catalog.name},
@@ -113,8 +131,8 @@ json RunExplore(const ExploreCli& o) {
               {"repeat", o.repeat},
               {"mass_world", "mujoco"}};
   out["mass_kg"] = ScalarJson(tilt.mass, truth.mass_kg);
-  out["mu_table_static"] = ScalarJson(tf.mu_static, truth.mu_table.mu_static);
-  out["mu_table_kinetic"] = ScalarJson(tf.mu_kinetic, truth.mu_table.mu_kinetic);
+  out["mu_table_static"] = ScalarJson(table_friction.mu_static, truth.mu_table.mu_static);
+  out["mu_table_kinetic"] = ScalarJson(table_friction.mu_kinetic, truth.mu_table.mu_kinetic);
   out["mu_finger_static"] = ScalarJson(ff.mu_static, truth.mu_finger.mu_static);
   out["mu_finger_kinetic"] = ScalarJson(ff.mu_kinetic, truth.mu_finger.mu_kinetic);
   // the centre-of-pressure offset from the geometric centre, in the box frame G [m]: a vector, so its error is a
@@ -140,7 +158,7 @@ json RunExplore(const ExploreCli& o) {
   json saved = nullptr;
   if (store) {
     std::vector<oms::knowledge::StoredEstimate> rows;
-    for (const Estimate* e : {&tilt.mass, &tf.mu_static, &tf.mu_kinetic, &ff.mu_static, &ff.mu_kinetic, &cop.x, &cop.y}) {
+    for (const Estimate* e : std::initializer_list<const Estimate*>{&tilt.mass, &table_friction.mu_static, &table_friction.mu_kinetic, &ff.mu_static, &ff.mu_kinetic, &cop.x, &cop.y}) {
       if (!e->ok()) continue;
       oms::knowledge::StoredEstimate r;
       r.instance = catalog.name;

@@ -47,6 +47,20 @@ TEST(ExploreCli, MeasuresStoresAndAPushBelievesTheStoredValues) {
   EXPECT_EQ(pj["believed_sources"]["mu_finger_kinetic"]["value"], j["mu_finger_kinetic"]["value"]);
 }
 
+// what the mujoco world cannot show gets a status and no number: its one friction coefficient per pair has no
+// break-away peak and no stick/slip, and its camera sees the centre of mass
+TEST(ExploreCli, InMujocoWhatCannotBeMeasuredSaysWhy) {
+  const CliRun r = Oms("explore ice-tea --world mujoco --repeat 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  for (const char* k : {"mu_table_static", "mu_finger_static", "mu_finger_kinetic", "cop_offset_m"}) {
+    EXPECT_TRUE(j[k]["value"].is_null()) << k;
+    EXPECT_TRUE(j[k]["status"].is_string()) << k;
+  }
+  EXPECT_LT(std::abs(j["mass_kg"]["relative_error"].get<double>()), 0.05);
+  EXPECT_LT(std::abs(j["mu_table_kinetic"]["relative_error"].get<double>()), 0.05);
+}
+
 TEST(ExploreCli, ACorruptKnowledgeBaseIsOneLineAndStaysUntouched) {
   const std::string db = Scratch("corrupt.db");
   {
