@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <vector>
 
 #include "oms/exploration/online_identification.h"
 #include "oms/geometry/polygon.h"
@@ -63,6 +64,28 @@ inline void Print(const char* what, const IdentificationResult& r) {
               r.offset_x.status.c_str(), r.offset_y.status.c_str(), r.iterations, r.initial_cost, r.final_cost,
               r.frames_used, r.windows_used, r.windows_skipped, r.outlier_frames, r.rms_position_m * 1e3,
               r.rms_yaw_rad * 180 / M_PI);
+}
+
+// six pushes on the −x and −y faces, off centre and oblique, so that every parameter is seen (seeded)
+struct PushSpec {
+  double share, direction_deg, yaw_deg;
+};
+inline constexpr PushSpec kPushes[] = {{0.5, 0.0, 0.0},   {-0.3, 25.0, 0.0}, {0.4, 0.0, 90.0},
+                                {-0.5, 0.0, 90.0}, {0.2, -20.0, 0.0}, {-0.4, 15.0, 90.0}};
+
+// the six pushes in `truth` with the hidden centre-of-pressure offset p_GO and finger friction mu, seeds from `seed`
+inline std::vector<PushObservations> Pushes(sim::TruthKind truth, const models::BoxParams& object,
+                                            const Eigen::Vector2d& p_GO, const mechanics::FrictionCoefficients& mu,
+                                            std::uint64_t seed = 11) {
+  std::vector<PushObservations> out;
+  for (const PushSpec& p : kPushes) {
+    sim::Scenario s = PushScenario(truth, object, p.share, 0.06, p.direction_deg, seed++, p.yaw_deg);
+    s.exact.com_offset_m = p_GO;
+    s.exact.has_mu_finger = true;
+    s.exact.mu_finger = mu;
+    out.push_back(ObservationsFromSimLog(RunAndRead(s), Outline(object)));
+  }
+  return out;
 }
 
 }  // namespace oms::exploration::identification_pushes

@@ -22,26 +22,7 @@ namespace {
 
 using namespace identification_pushes;  // PushScenario, RunAndRead, IceTea, Outline, Print
 
-// six pushes on the −x and −y faces, off centre and oblique, so that every parameter is seen (seeded)
-struct PushSpec {
-  double share, direction_deg, yaw_deg;
-};
-constexpr PushSpec kPushes[] = {{0.5, 0.0, 0.0},   {-0.3, 25.0, 0.0}, {0.4, 0.0, 90.0},
-                                {-0.5, 0.0, 90.0}, {0.2, -20.0, 0.0}, {-0.4, 15.0, 90.0}};
 
-std::vector<PushObservations> Pushes(sim::TruthKind truth, const models::BoxParams& object,
-                                     const Eigen::Vector2d& p_GO, const mechanics::FrictionCoefficients& mu,
-                                     std::uint64_t seed) {
-  std::vector<PushObservations> out;
-  for (const PushSpec& p : kPushes) {
-    sim::Scenario s = PushScenario(truth, object, p.share, 0.06, p.direction_deg, seed++, p.yaw_deg);
-    s.exact.com_offset_m = p_GO;
-    s.exact.has_mu_finger = true;
-    s.exact.mu_finger = mu;
-    out.push_back(ObservationsFromSimLog(RunAndRead(s), Outline(object)));
-  }
-  return out;
-}
 
 // the stds are consistent with the errors over independent noise draws: normalized errors z = (value − truth)/std
 // of c, μ and the offsets over 8 seeded repetitions of the six-push set stay within 3.5 and their rms is near 1
