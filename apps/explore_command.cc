@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "oms/exploration/table_procedures.h"
 #include "oms/knowledge/estimate_store.h"
 #include "oms/models/object_catalog.h"
+#include "oms/sim/sensors.h"
 
 namespace {
 
@@ -34,7 +36,11 @@ struct ExploreCli {
   int repeat = 10;
   bool save = false;
   std::string db;
+  bool calibrate_force = false;
 };
+
+// the knowledge base's instance of the robot's force sensor (its calibration is the robot's, not an object's)
+constexpr const char* kForceSensorInstance = "force-sensor";
 
 
 // one scalar parameter: value, std, truth and relative error, or the status saying why there is none
@@ -93,7 +99,27 @@ json RunExplore(const ExploreCli& o) {
   // where the box pivots is geometry the robot knows; the simulated MuJoCo box stands on an n×n grid of spheres at
   // the cell centres and so pivots about its outer row, 1/(2n) of its length inside the edge (a real box: 0)
   table.support_inset_share = 0.5 / static_cast<double>(table.mujoco.support_points_per_axis);
-  const oms::exploration::TiltEstimates tilt = oms::exploration::MeasureMassAndComByTilting(catalog, truth, table);
+  // the force sensor's gain: weighed now on the reference weight, or the stored calibration of --db, or none (then
+  // the mass carries the sensor's gain error: +2 % in the simulator, docs/exploration_table.md)
+  Estimate gain = oms::exploration::Unmeasurable(
+      "force_gain", "none", "not calibrated: the mass carries the force sensor's gain error (run with --calibrate-force)");
+  std::string gain_source = "none";
+  if (o.calibrate_force) {
+    gain = oms::exploration::CalibrateForceGain(table);
+    gain_source = "measured now";
+  } else if (!o.db.empty() && std::filesystem::exists(o.db)) {
+    std::optional<oms::knowledge::EstimateStore> reader;
+    const oms::knowledge::EstimateStore& stored = store ? *store : reader.emplace(oms::knowledge::EstimateStore::Open(o.db));
+    for (const auto& row : stored.Latest(kForceSensorInstance)) {
+      if (row.parameter != "force_gain" || !(row.value > 0.0)) continue;
+      gain = oms::exploration::Summarize("force_gain", row.method, {row.value});
+      gain.std = row.std;
+      gain_source = "knowledge base " + o.db + " (" + row.time_utc + ")";
+    }
+  }
+  const oms::exploration::TiltEstimates tilt_raw = oms::exploration::MeasureMassAndComByTilting(catalog, truth, table);
+  oms::exploration::TiltEstimates tilt = tilt_raw;
+  tilt.mass = oms::exploration::CorrectForGain(tilt_raw.mass, gain);
   // the table friction in the chosen world, divided by the measured mass (the force sensor's gain error cancels),
   // pushed through the centre of mass the tilts found (so the box does not turn)
   table.world = world;
@@ -131,6 +157,11 @@ json RunExplore(const ExploreCli& o) {
               {"repeat", o.repeat},
               {"mass_world", "mujoco"}};
   out["mass_kg"] = ScalarJson(tilt.mass, truth.mass_kg);
+  out["mass_uncorrected_kg"] = ScalarJson(tilt_raw.mass, truth.mass_kg);
+  json g = ScalarJson(gain, 1.0 + oms::sim::ForceSensorParams{}.scale_error);
+  g["source"] = gain_source;
+  if (gain_source != "measured now" && gain.ok()) g["std"] = gain.std;
+  out["force_gain"] = g;
   out["mu_table_static"] = ScalarJson(table_friction.mu_static, truth.mu_table.mu_static);
   out["mu_table_kinetic"] = ScalarJson(table_friction.mu_kinetic, truth.mu_table.mu_kinetic);
   out["mu_finger_static"] = ScalarJson(ff.mu_static, truth.mu_finger.mu_static);
@@ -169,6 +200,16 @@ json RunExplore(const ExploreCli& o) {
       r.seed = seed;
       rows.push_back(r);
     }
+    if (o.calibrate_force && gain.ok()) {
+      oms::knowledge::StoredEstimate r;
+      r.instance = kForceSensorInstance;
+      r.parameter = gain.parameter;
+      r.value = gain.value;
+      r.std = gain.std;
+      r.method = gain.method;
+      r.seed = seed;
+      rows.push_back(r);
+    }
     store->Save(rows);
     saved = {{"db", db_path}, {"rows", rows.size()}};
   }
@@ -190,6 +231,9 @@ const bool registered = oms::cli::RegisterCommand([](CLI::App& app, bool& as_jso
   cmd->add_option("--repeat", o->repeat, "repetitions per procedure (default 10)");
   cmd->add_flag("--save", o->save, "store the estimates in the knowledge base (--db)");
   cmd->add_option("--db", o->db, "knowledge base file (default: $OMS_DB, else ~/.local/share/oms/knowledge.db)");
+  cmd->add_flag("--calibrate-force", o->calibrate_force,
+                "first weigh the reference weight (1.000 kg) to calibrate the force sensor's gain, and correct the mass "
+                "by it (stored with --save; without this flag the gain stored in --db is used, if any)");
   cmd->add_flag("--json", as_json, "print one JSON object");
   return std::pair<CLI::App*, oms::cli::CommandRunner>(cmd, [o] { return RunExplore(*o); });
 });

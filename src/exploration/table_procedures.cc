@@ -21,6 +21,7 @@ namespace {
 using internal::Str;
 constexpr double kG = models::kGravity;
 constexpr std::uint64_t kTiltStream = 0x74696c74ULL;    // "tilt"
+constexpr std::uint64_t kCalibrationStream = 0x63616c6962ULL;  // "calib"
 constexpr std::uint64_t kSlideStream = 0x736c6964ULL;   // "slid"
 constexpr double kControlPeriod_s = 1e-3;  // the world's step, the robot's command period [s]
 
@@ -651,6 +652,44 @@ TableFrictionEstimates MeasureTableFriction(const models::BoxParams& believed, c
   const std::string mm = failed == 0 ? method : method + ", " + Summary(failed, options.repetitions, first_reason);
   out.mu_static = Summarize("mu_table_static", mm, mu_s);
   out.mu_kinetic = Summarize("mu_table_kinetic", mm, mu_k);
+  return out;
+}
+
+models::BoxParams ForceCalibrationReference() {
+  models::BoxParams p;
+  p.name = "reference-weight";
+  p.dimensions_m = {0.08, 0.08, 0.20};
+  p.mass_kg = 1.0;
+  p.mu_table = {0.6, 0.5};
+  p.mu_finger = {0.8, 0.6};
+  p.Validate();
+  return p;
+}
+
+Estimate CalibrateForceGain(const TableProcedureOptions& options) {
+  options.Validate();
+  const models::BoxParams reference = ForceCalibrationReference();
+  TableProcedureOptions o = options;
+  o.seed = sim::StreamSeed(options.seed, kCalibrationStream);
+  const Estimate m = MeasureMassByTilting(reference, reference, o);
+  const std::string method = "tilt reference";
+  if (!m.ok()) return Unmeasurable("force_gain", method, "the reference weight could not be weighed: " + m.status);
+  std::vector<double> gains;
+  gains.reserve(m.samples.size());
+  for (double mass : m.samples) gains.push_back(mass / reference.mass_kg);
+  return Summarize("force_gain", m.method == "tilt" ? method : method + " (" + m.method + ")", gains);
+}
+
+Estimate CorrectForGain(const Estimate& mass, const Estimate& gain) {
+  if (!mass.ok() || !gain.ok() || !(gain.value > 0.0)) return mass;
+  Estimate out = mass;
+  out.method = mass.method + ", gain-corrected";
+  for (double& s : out.samples) s /= gain.value;
+  out.value = mass.value / gain.value;
+  const double rel_m = mass.value != 0.0 ? mass.std / mass.value : 0.0;
+  // each corrected repetition keeps its own spread; the gain's is that of its mean (common to all of them)
+  const double rel_g = gain.std / gain.value / std::sqrt(static_cast<double>(std::max<std::size_t>(1, gain.samples.size())));
+  out.std = std::abs(out.value) * std::hypot(rel_m, rel_g);
   return out;
 }
 

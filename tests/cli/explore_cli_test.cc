@@ -47,6 +47,37 @@ TEST(ExploreCli, MeasuresStoresAndAPushBelievesTheStoredValues) {
   EXPECT_EQ(pj["believed_sources"]["mu_finger_kinetic"]["value"], j["mu_finger_kinetic"]["value"]);
 }
 
+// the force sensor is calibrated on the reference weight once and stored; a later exploration with that knowledge
+// base uses the stored gain and names it as the source
+TEST(ExploreCli, TheForceCalibrationIsStoredAndReused) {
+  const std::string db = Scratch("calibration.db");
+  std::filesystem::remove(db);
+  const CliRun a = Oms("explore ice-tea --seed 4 --repeat 2 --calibrate-force --save --db " + db + " --json");
+  ASSERT_EQ(a.status, 0) << a.err;
+  const json ja = json::parse(a.out);
+  EXPECT_EQ(ja["force_gain"]["source"], "measured now");
+  EXPECT_NEAR(ja["force_gain"]["value"].get<double>(), 1.02, 0.003);
+  EXPECT_EQ(ja["saved"]["rows"], 8);  // the seven of the object and the gain
+  EXPECT_LT(std::abs(ja["mass_kg"]["relative_error"].get<double>()), 0.01);
+  EXPECT_GT(ja["mass_uncorrected_kg"]["relative_error"].get<double>(), 0.015);
+
+  const CliRun b = Oms("explore coffee --seed 4 --repeat 1 --db " + db + " --json");
+  ASSERT_EQ(b.status, 0) << b.err;
+  const json jb = json::parse(b.out);
+  EXPECT_EQ(jb["force_gain"]["source"].get<std::string>().rfind("knowledge base " + db, 0), 0u) << jb["force_gain"];
+  EXPECT_EQ(jb["force_gain"]["value"], ja["force_gain"]["value"]);
+  EXPECT_NEAR(jb["mass_kg"]["value"].get<double>() * ja["force_gain"]["value"].get<double>(),
+              jb["mass_uncorrected_kg"]["value"].get<double>(), 1e-9);
+
+  // without a knowledge base nothing is corrected, and the output says why
+  const CliRun c = Oms("explore coffee --seed 4 --repeat 1 --json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const json jc = json::parse(c.out);
+  EXPECT_EQ(jc["force_gain"]["source"], "none");
+  EXPECT_TRUE(jc["force_gain"]["value"].is_null());
+  EXPECT_EQ(jc["mass_kg"]["value"], jc["mass_uncorrected_kg"]["value"]);
+}
+
 // what the mujoco world cannot show gets a status and no number: its one friction coefficient per pair has no
 // break-away peak and no stick/slip, and its camera sees the centre of mass
 TEST(ExploreCli, InMujocoWhatCannotBeMeasuredSaysWhy) {

@@ -24,6 +24,13 @@ TEST(TableProceduresSlow, CatalogObjectsMeetTheTargets) {
                 e.value, e.std, e.samples.size(), 100.0 * RelErr(e.value, truth), 100.0 * e.std / truth);
   };
   std::uint64_t truth_seed = 6;
+  TableProcedureOptions calibration;
+  calibration.world = sim::TruthKind::kMujoco;
+  calibration.support_inset_share = 0.5 / calibration.mujoco.support_points_per_axis;
+  const Estimate gain = CalibrateForceGain(calibration);
+  ASSERT_TRUE(gain.ok()) << gain.status;
+  std::printf("| reference | mujoco | force_gain = 1.0200 | %.4f ± %.4f (%zu) | %+.2f %% | |\n", gain.value, gain.std,
+              gain.samples.size(), 100.0 * RelErr(gain.value, 1.02));
   for (const auto& catalog : models::BuiltinCatalog()) {
     const models::BoxParams truth = DrawExplorationTruth(catalog, truth_seed++);
     TableProcedureOptions o;
@@ -36,9 +43,12 @@ TEST(TableProceduresSlow, CatalogObjectsMeetTheTargets) {
     std::printf("| %s | mujoco | com_offset_x_m = %.4f | %.4f ± %.4f | %+.2f mm | |\n", catalog.name.c_str(),
                 truth.com_offset_m.x(), tilt.com_offset_x.value, tilt.com_offset_x.std,
                 1e3 * (tilt.com_offset_x.value - truth.com_offset_m.x()));
-    // the mass error shows the force sensor's +2 % gain: allow it plus 2 %
+    // uncorrected, the mass error shows the force sensor's +2 % gain; corrected by the reference's, the target
     EXPECT_NEAR(RelErr(tilt.mass.value, truth.mass_kg), 0.02, 0.02) << catalog.name;
-    EXPECT_LT(tilt.mass.std / truth.mass_kg, 0.02) << catalog.name;
+    const Estimate mass = CorrectForGain(tilt.mass, gain);
+    row(catalog.name.c_str(), "mujoco", "mass_kg (gain-corrected)", truth.mass_kg, mass);
+    EXPECT_LT(std::abs(RelErr(mass.value, truth.mass_kg)), 0.02) << catalog.name;
+    EXPECT_LT(mass.std / truth.mass_kg, 0.02) << catalog.name;
 
     models::BoxParams believed = catalog;
     believed.com_offset_m.x() = tilt.com_offset_x.value;

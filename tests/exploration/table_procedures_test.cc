@@ -95,6 +95,37 @@ TEST(TableProcedures, MujocoMassByTiltingNeedsTheTruePivot) {
   EXPECT_GT(edge.value / truth.mass_kg, 0.8);
 }
 
+// the reference weight reads the sensor's gain (1 + scale_error = 1.02 by default, 1.05 when set), and the
+// corrected mass of the ice tea lands within 1 % where the raw one carries the gain
+TEST(TableProcedures, TheReferenceWeightCalibratesTheForceGain) {
+  auto o = Options(sim::TruthKind::kMujoco, 2);
+  o.support_inset_share = 0.5 / o.mujoco.support_points_per_axis;
+  const Estimate gain = CalibrateForceGain(o);
+  ASSERT_TRUE(gain.ok()) << gain.status;
+  EXPECT_EQ(gain.parameter, "force_gain");
+  EXPECT_EQ(gain.samples.size(), 2u);
+  EXPECT_NEAR(gain.value, 1.02, 0.003);
+
+  const auto catalog = Catalog("ice-tea");
+  const auto truth = DrawExplorationTruth(catalog, 6);
+  const Estimate raw = MeasureMassByTilting(catalog, truth, o);
+  ASSERT_TRUE(raw.ok()) << raw.status;
+  const Estimate corrected = CorrectForGain(raw, gain);
+  EXPECT_NEAR(corrected.value, raw.value / gain.value, 1e-12);
+  EXPECT_NEAR(corrected.samples[0], raw.samples[0] / gain.value, 1e-12);
+  EXPECT_EQ(corrected.method, "tilt, gain-corrected");
+  EXPECT_GT(std::abs(raw.value / truth.mass_kg - 1.0), 0.015);
+  EXPECT_LT(std::abs(corrected.value / truth.mass_kg - 1.0), 0.01);
+  // the std combines the spread and the gain's mean uncertainty
+  EXPECT_GE(corrected.std, raw.std / gain.value - 1e-15);
+  EXPECT_NEAR(corrected.std,
+              corrected.value * std::hypot(raw.std / raw.value, gain.std / gain.value / std::sqrt(2.0)), 1e-12);
+  // an unmeasurable gain leaves the mass alone, an unmeasurable mass stays so
+  const Estimate none = Unmeasurable("force_gain", "none", "not calibrated");
+  EXPECT_EQ(CorrectForGain(raw, none).value, raw.value);
+  EXPECT_FALSE(CorrectForGain(Unmeasurable("mass_kg", "tilt", "slid"), gain).ok());
+}
+
 // exact truth: break-away peak → μ_s, steady sliding → μ_k, with the true mass given
 TEST(TableProcedures, ExactFrictionFromPeakAndSteadySliding) {
   const auto catalog = Catalog("cereal");

@@ -81,6 +81,24 @@ TiltEstimates MeasureMassAndComByTilting(const models::BoxParams& believed, cons
 Estimate MeasureMassByTilting(const models::BoxParams& believed, const models::BoxParams& truth,
                               const TableProcedureOptions& options);
 
+/// The calibration reference of the weighing: a certified 1.000 kg steel block, 0.08 × 0.08 × 0.20 m, its centre of
+/// mass at its geometric centre, on rubber feet (μ_table 0.6 static, 0.5 kinetic) so it tilts before it slides.
+/// Its parameters are known, not believed: that is what makes it a reference.
+models::BoxParams ForceCalibrationReference();
+
+/// The force sensor's gain by weighing the reference (a lab's calibration with a known weight; seed sec. 4.4.2 uses
+/// the same sensor and cannot tell a gain error from a heavier object). The reference is weighed by tilting
+/// (MeasureMassAndComByTilting, its repetitions in worlds of their own seed stream) and each repetition gives
+/// gain = m_measured / m_reference (dimensionless; 1 + ForceSensorParams::scale_error in the simulator, plus the
+/// procedure's own error, which the same procedure on the object then largely cancels). Estimate "force_gain",
+/// method "tilt reference"; Unmeasurable when the reference could not be weighed.
+/// @throws std::invalid_argument for invalid options.
+Estimate CalibrateForceGain(const TableProcedureOptions& options);
+
+/// A mass weighed with a sensor of gain `gain` (value and std), corrected: m / gain, its std combining both
+/// (the mass's per-repetition spread and the uncertainty of the gain's mean, first order). Unmeasurable stays so; an unmeasurable gain leaves the mass as it is.
+Estimate CorrectForGain(const Estimate& mass, const Estimate& gain);
+
 /// Object–table friction coefficients from one sliding push.
 struct TableFrictionEstimates {
   Estimate mu_static;   ///< "mu_table_static": break-away peak
