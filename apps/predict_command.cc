@@ -19,6 +19,8 @@
 #include "shapes.h"
 #include "oms/geometry/polygon.h"
 #include "oms/prediction/mit_push_file.h"
+#include "oms/prediction/oms_log_replay.h"
+#include "oms/sim/log_reader.h"
 #include "oms/prediction/push_replay.h"
 #include "oms/viewer/replay_report.h"
 
@@ -87,8 +89,9 @@ struct PredictOptions {
   std::optional<double> mu_finger;         // unset: the calibrated value of the chosen limit surface
   std::optional<double> mu_finger_static;  // unset: equal to mu_finger
   int grid_cells = PushReplayParams{}.grid_cells;
-  double max_step_mm = PushReplayParams{}.max_step_m * 1e3;
+  std::optional<double> max_step_mm;  // unset: 0.5 mm for MIT files (as calibrated), 0.02 mm for oms logs
   bool calibrate = false;
+  std::string reference = "auto";  // oms logs: the object path compared with (auto: truth if logged, else camera)
   std::string html;  // non-empty: an HTML replay per evaluated file (predicted vs measured paths)
 };
 
@@ -102,7 +105,7 @@ std::string IndexedPath(const std::string& path, std::size_t i) {
 // replay's predicted path as the estimate stream, the pusher as the finger, the outline in the header
 void WriteRecordedPushLog(const std::string& path, const std::string& source, const std::string& shape,
                           const oms::geometry::Polygon& outline_O, const oms::prediction::PushRecording& rec,
-                          const PushReplayResult& r, double pusher_radius_m) {
+                          const PushReplayResult& r, double pusher_radius_m, const std::string& recorded_by) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error("--html: cannot write " + path);
   json outline = json::array();
@@ -115,7 +118,7 @@ void WriteRecordedPushLog(const std::string& path, const std::string& source, co
   const json header = {{"type", "header"},
                        {"scenario", source},
                        {"object", shape},
-                       {"truth", "recorded (MIT push dataset)"},
+                       {"truth", "recorded (" + recorded_by + ")"},
                        {"object_outline_m", outline},
                        {"object_lx_m", hi.x() - lo.x()},
                        {"object_ly_m", hi.y() - lo.y()},
@@ -146,6 +149,16 @@ void WriteRecordedPushLog(const std::string& path, const std::string& source, co
   if (!out) throw std::runtime_error("--html: write failed on " + path);
 }
 
+// an oms JSON Lines log (by its name, else by its first byte) rather than an MIT push file (HDF5)
+bool IsOmsLog(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".jsonl" || ext == ".ndjson") return true;
+  if (ext == ".h5" || ext == ".hdf5") return false;
+  std::ifstream in(path, std::ios::binary);
+  char c = 0;
+  return in.get(c) && c == '{';
+}
+
 std::vector<double> CalibrationGrid() {
   // μ_finger from 0 to 0.6 in steps of 0.025: spans the dataset paper's 0.25 with room either side
   std::vector<double> grid;
@@ -159,7 +172,7 @@ json RunPredict(const PredictOptions& o) {
   params.mu_finger = o.mu_finger.value_or(oms::prediction::CalibratedMuFinger(params.limit_surface));
   params.mu_finger_static = o.mu_finger_static.value_or(params.mu_finger);
   params.grid_cells = o.grid_cells;
-  params.max_step_m = o.max_step_mm * 1e-3;
+  params.max_step_m = o.max_step_mm.value_or(PushReplayParams{}.max_step_m * 1e3) * 1e-3;
   params.min_step_m = std::min(params.min_step_m, params.max_step_m);
   params.record_path = !o.html.empty();
   params.Validate();
@@ -173,9 +186,35 @@ json RunPredict(const PredictOptions& o) {
   std::vector<FileReplay> replays;
   std::vector<oms::prediction::PushRecording> recordings;  // kept for --calibrate
   std::vector<std::size_t> recording_of;                   // replay index → recording index
+  const oms::prediction::LogReference reference = oms::prediction::ParseLogReference(o.reference);
+  std::map<std::size_t, json> oms_log_info;  // replay index → what an oms log's replay used
   for (const std::string& log : o.logs) {
     FileReplay f;
     f.path = log;
+    if (IsOmsLog(log)) {
+      // an oms log: outline, pusher radius and (unless --mu-finger) finger friction from its header
+      std::string used;
+      // finer steps than the MIT default: the replay's step is first order in the contact's rolling, and the
+      // simulated pushes turn the box by tens of degrees (docs/replay.md)
+      PushReplayParams log_params = params;
+      if (!o.max_step_mm) {
+        log_params.max_step_m = oms::prediction::kOmsLogMaxStep_m;
+        log_params.min_step_m = std::min(log_params.min_step_m, log_params.max_step_m);
+      }
+      f = oms::prediction::ReplayOmsLog(log, log_params, o.mu_finger.has_value(), reference, &used);
+      json info = {{"kind", "oms-log"}, {"reference", used}};
+      if (f.result) {
+        const auto p = oms::prediction::ReplayParamsFromSimLog(oms::sim::ReadSimLogFile(log), params,
+                                                               o.mu_finger.has_value());
+        info["mu_finger"] = p.mu_finger;
+        info["mu_finger_static"] = p.mu_finger_static;
+        info["pusher_radius_m"] = p.pusher_radius_m;
+        info["max_step_mm"] = log_params.max_step_m * 1e3;
+      }
+      oms_log_info[replays.size()] = info;
+      replays.push_back(std::move(f));
+      continue;
+    }
     const std::optional<std::string> shapes_path = oms::cli::FindShapesFile(log, o.shapes);
     if (!shapes_path) {
       f.error = log + ": no shapes.json in its directory or the one above (use --shapes FILE)";
@@ -207,9 +246,11 @@ json RunPredict(const PredictOptions& o) {
   json files = json::array();
   std::vector<PushReplayResult> results;
   std::vector<std::string> shapes;
-  for (const FileReplay& f : replays) {
+  for (std::size_t i = 0; i < replays.size(); ++i) {
+    const FileReplay& f = replays[i];
     json j = {{"path", f.path}};
     if (!f.shape.empty()) j["shape"] = f.shape;
+    if (const auto info = oms_log_info.find(i); info != oms_log_info.end()) j.update(info->second);
     if (f.result) {
       j.update(ResultJson(*f.result));
       j["dropped_samples"] = f.dropped_samples;
@@ -245,11 +286,24 @@ json RunPredict(const PredictOptions& o) {
       if (!f.result) continue;
       const std::string html = results.size() == 1 ? o.html : IndexedPath(o.html, i);
       const std::string log = html + ".log.jsonl";
-      const std::string shapes_path = *oms::cli::FindShapesFile(f.path, o.shapes);
-      const auto rec = oms::prediction::RecordingFromMitFile(oms::prediction::ReadMitPushFile(f.path));
+      const bool oms_log = oms_log_info.contains(i);
+      oms::prediction::PushRecording rec;
+      std::optional<oms::geometry::Polygon> outline;
+      double pusher_radius_m = params.pusher_radius_m;
+      if (oms_log) {
+        const oms::sim::SimLog sim_log = oms::sim::ReadSimLogFile(f.path, true);
+        rec = oms::prediction::RecordingFromSimLog(sim_log, reference);
+        outline.emplace(oms::geometry::Polygon::Rectangle(sim_log.header.Number("object_lx_m"),
+                                                          sim_log.header.Number("object_ly_m")));
+        pusher_radius_m = oms_log_info.at(i)["pusher_radius_m"].get<double>();
+      } else {
+        const std::string shapes_path = *oms::cli::FindShapesFile(f.path, o.shapes);
+        rec = oms::prediction::RecordingFromMitFile(oms::prediction::ReadMitPushFile(f.path));
+        outline.emplace(shape_files.at(shapes_path).at(f.shape));
+      }
       try {
-        WriteRecordedPushLog(log, f.path, f.shape, shape_files.at(shapes_path).at(f.shape), rec, *f.result,
-                             params.pusher_radius_m);
+        WriteRecordedPushLog(log, f.path, f.shape, *outline, rec, *f.result, pusher_radius_m,
+                             oms_log ? "oms log" : "MIT push dataset");
         oms::viewer::WriteReplayReport(log, html, bundle);
       } catch (...) {
         std::filesystem::remove(log);
@@ -267,6 +321,7 @@ json RunPredict(const PredictOptions& o) {
     // the others (docs/replay.md)
     std::vector<oms::prediction::ReplayCase> cases;
     std::vector<std::string> case_shapes;
+    // (MIT files only: the oms logs each replay their own object with its own friction)
     for (std::size_t i = 0; i < recordings.size(); ++i) {
       const FileReplay& f = replays[recording_of[i]];
       const std::string shapes_path = *oms::cli::FindShapesFile(f.path, o.shapes);
@@ -292,19 +347,26 @@ json RunPredict(const PredictOptions& o) {
 
 const bool registered = oms::cli::RegisterCommand([](CLI::App& app, bool& as_json) {
   auto options = std::make_shared<PredictOptions>();
-  auto* cmd = app.add_subcommand("predict", "replay recorded pushes (MIT push dataset HDF5) through the quasi-static "
-                                            "model and compare with the measured object path");
-  cmd->add_option("LOG", options->logs, "recorded push files (.h5)")->required();
+  auto* cmd = app.add_subcommand("predict", "replay recorded pushes (MIT push dataset HDF5, oms JSON Lines logs) "
+                                            "through the quasi-static model and compare with the measured object path");
+  cmd->add_option("LOG", options->logs, "recorded push files (.h5 of the MIT push dataset, .jsonl oms logs)")
+      ->required();
+  cmd->add_option("--reference", options->reference,
+                  "oms logs: the object path to compare with: truth (simulation logs), camera, or auto (truth if "
+                  "logged, else camera; default)")
+      ->check(CLI::IsMember({"auto", "truth", "camera"}));
   cmd->add_option("--shapes", options->shapes,
                   "outlines by shape name (default: shapes.json in the file's directory, else its parent)");
   cmd->add_option("--limit-surface", options->limit_surface, "exact (integrated) or ellipsoid")
       ->check(CLI::IsMember({"exact", "ellipsoid"}));
   cmd->add_option("--mu-finger", options->mu_finger, 
-                  "pusher-object friction coefficient (default: calibrated, 0.225 exact, 0.275 ellipsoid)");
+                  "pusher-object friction coefficient (default: MIT files the calibrated 0.225 exact, 0.275 "
+                  "ellipsoid; oms logs their object's, from the header or the catalog)");
   cmd->add_option("--mu-finger-static", options->mu_finger_static,
                   "static pusher-object coefficient >= --mu-finger (default: equal to it)");
   cmd->add_option("--grid", options->grid_cells, "pressure grid cells per axis (exact limit surface)");
-  cmd->add_option("--max-step-mm", options->max_step_mm, "longest replay step of the pusher path [mm]");
+  cmd->add_option("--max-step-mm", options->max_step_mm, "longest replay step of the pusher path [mm] (default 0.5 for MIT files, "
+                  "0.02 for oms logs)");
   cmd->add_flag("--calibrate", options->calibrate,
                 "also grid-search mu_finger on these files and report leave-one-out errors");
   cmd->add_option("--html", options->html,

@@ -54,6 +54,8 @@ void World::SetLog(JsonlLog* log) {
   log_ = log;
   if (log_ == nullptr) return;
   const Scenario& s = scenario_;
+  const mechanics::FrictionCoefficients finger_mu =
+      s.truth == TruthKind::kExact && s.exact.has_mu_finger ? s.exact.mu_finger : s.object.mu_finger;
   log_->BeginHeader()
       .Field("oms_version", kVersion)
       .Field("scenario", s.source)
@@ -71,7 +73,10 @@ void World::SetLog(JsonlLog* log) {
       .Field("object_lx_m", s.object.dimensions_m.x())
       .Field("object_ly_m", s.object.dimensions_m.y())
       .Field("object_lz_m", s.object.dimensions_m.z())
-      .Field("object_mass_kg", s.object.mass_kg);
+      .Field("object_mass_kg", s.object.mass_kg)
+      // the finger friction the truth uses (the exact truth's override, if set): a replay of the log uses it
+      .Field("object_mu_finger_static", finger_mu.mu_static)
+      .Field("object_mu_finger_kinetic", finger_mu.mu_kinetic);
   if (s.goal) {
     log_->Field("goal_x_m", s.goal->x()).Field("goal_y_m", s.goal->y()).Field("goal_yaw_rad", s.goal->theta());
   }

@@ -59,6 +59,38 @@ TEST(predict_cli, ReplaysRealFilesAndReportsABrokenOneWithoutFailing) {
 }
 
 // --html: one report per evaluated file, with the predicted path as the estimate stream next to the measured poses
+// oms's own logs: oms push --log, then oms predict on it, beside an MIT file; each kind with its own parameters
+TEST(predict_cli, ReplaysAnOmsLogBesideAnMitFile) {
+  const std::string log = Scratch("pushed.jsonl");
+  const CliRun p = Oms("push ice-tea --from 0.96,-0.28,0 --to 0.7,-0.12,0 --world exact --log " + Quote(log) + " --json");
+  ASSERT_EQ(p.status, 0) << p.err;
+  const std::string mit = kData + "/abs/motion_surface=abs_shape=rect1_a=0_v=75_i=2.000_s=0.800_t=0.698.h5";
+  const bool have_mit = std::filesystem::exists(mit);
+  const CliRun r = Oms("predict " + Quote(log) + (have_mit ? " " + Quote(mit) : std::string()) + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["files_evaluated"], have_mit ? 2 : 1);
+  const json& f = j["files"][0];
+  EXPECT_EQ(f["kind"], "oms-log");
+  EXPECT_EQ(f["reference"], "truth");
+  EXPECT_EQ(f["shape"], "ice-tea");
+  EXPECT_EQ(f["mu_finger"], 0.567);  // the logged object's, not the MIT calibration's
+  EXPECT_EQ(f["max_step_mm"], 0.02);
+  // the push turns the box by about 68° and back; the replay, on the same physics, ends within a few mm and degrees
+  EXPECT_LT(f["final_error_mm"].get<double>(), 4.0);
+  EXPECT_LT(f["final_error_deg"].get<double>(), 4.0);
+  EXPECT_GT(f["measured_displacement_mm"].get<double>(), 250.0);
+  if (have_mit) {
+    EXPECT_FALSE(j["files"][1].contains("kind"));
+    EXPECT_EQ(j["mu_finger"], 0.225);
+  }
+  // against the camera instead
+  const CliRun c = Oms("predict " + Quote(log) + " --reference camera --json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(json::parse(c.out)["files"][0]["reference"], "camera");
+  std::filesystem::remove(log);
+}
+
 TEST(predict_cli, HtmlReportsThePredictedAndMeasuredPathsPerFile) {
   const std::string good = kData + "/abs/motion_surface=abs_shape=rect1_a=0_v=75_i=2.000_s=0.800_t=0.698.h5";
   if (!std::filesystem::exists(good)) GTEST_SKIP() << "no MIT push sample";
