@@ -120,13 +120,13 @@ json RunExplore(const ExploreCli& o) {
   const oms::exploration::TiltEstimates tilt_raw = oms::exploration::MeasureMassAndComByTilting(catalog, truth, table);
   oms::exploration::TiltEstimates tilt = tilt_raw;
   tilt.mass = oms::exploration::CorrectForGain(tilt_raw.mass, gain);
-  // the table friction in the chosen world, divided by the measured mass (the force sensor's gain error cancels),
-  // pushed through the centre of mass the tilts found (so the box does not turn)
+  // the table friction in the chosen world, divided by the mass as the same sensor weighed it, uncorrected (the
+  // sensor's gain error then cancels in μ), pushed through the centre of mass the tilts found (so it does not turn)
   table.world = world;
   oms::models::BoxParams believed_after_tilt = catalog;
   if (tilt.com_offset_x.ok()) believed_after_tilt.com_offset_m.x() = tilt.com_offset_x.value;
   const oms::exploration::TableFrictionEstimates tf = oms::exploration::MeasureTableFriction(
-      believed_after_tilt, truth, tilt.mass.ok() ? tilt.mass.value : std::nan(""), table);
+      believed_after_tilt, truth, tilt_raw.mass.ok() ? tilt_raw.mass.value : std::nan(""), table);
   oms::exploration::FingerProcedureOptions finger;
   finger.repetitions = o.repeat;
   finger.seed = seed;

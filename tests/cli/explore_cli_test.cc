@@ -76,6 +76,9 @@ TEST(ExploreCli, TheForceCalibrationIsStoredAndReused) {
   EXPECT_EQ(jc["force_gain"]["source"], "none");
   EXPECT_TRUE(jc["force_gain"]["value"].is_null());
   EXPECT_EQ(jc["mass_kg"]["value"], jc["mass_uncorrected_kg"]["value"]);
+  // the table friction divides the sensor's force by the sensor's weight: the gain cancels, calibrated or not
+  EXPECT_EQ(jb["mu_table_kinetic"]["value"], jc["mu_table_kinetic"]["value"]);
+  EXPECT_EQ(jb["mu_table_static"]["value"], jc["mu_table_static"]["value"]);
 }
 
 // what the mujoco world cannot show gets a status and no number: its one friction coefficient per pair has no
