@@ -89,7 +89,8 @@ struct PredictOptions {
   std::optional<double> mu_finger;         // unset: the calibrated value of the chosen limit surface
   std::optional<double> mu_finger_static;  // unset: equal to mu_finger
   int grid_cells = PushReplayParams{}.grid_cells;
-  std::optional<double> max_step_mm;  // unset: 0.5 mm for MIT files (as calibrated), 0.02 mm for oms logs
+  std::optional<double> max_step_mm;
+  std::optional<double> c_mm;  // --limit-surface ellipsoid: its c [mm] (identified); unset: the outline's  // unset: 0.5 mm for MIT files (as calibrated), 0.02 mm for oms logs
   bool calibrate = false;
   std::string reference = "auto";  // oms logs: the object path compared with (auto: truth if logged, else camera)
   std::string html;  // non-empty: an HTML replay per evaluated file (predicted vs measured paths)
@@ -175,6 +176,12 @@ json RunPredict(const PredictOptions& o) {
   params.max_step_m = o.max_step_mm.value_or(PushReplayParams{}.max_step_m * 1e3) * 1e-3;
   params.min_step_m = std::min(params.min_step_m, params.max_step_m);
   params.record_path = !o.html.empty();
+  if (o.c_mm) {
+    if (params.limit_surface != oms::prediction::LimitSurfaceKind::kEllipsoid) {
+      throw std::invalid_argument("--c-mm sets the ellipsoid's c: use it with --limit-surface ellipsoid");
+    }
+    params.ellipsoid_c_m = *o.c_mm * 1e-3;
+  }
   params.Validate();
   // --html: the viewer bundle first, so a missing one fails before the replays
   const std::string bundle = o.html.empty() ? std::string() : oms::viewer::DefaultViewerBundlePath();
@@ -268,6 +275,7 @@ json RunPredict(const PredictOptions& o) {
   }
 
   json out = {{"limit_surface", oms::prediction::ToString(params.limit_surface)},
+              {"c_mm", std::isfinite(params.ellipsoid_c_m) ? json(params.ellipsoid_c_m * 1e3) : json(nullptr)},
               {"mu_finger", params.mu_finger},
               {"mu_finger_static", params.mu_finger_static},
               {"pusher_radius_m", params.pusher_radius_m},
@@ -364,6 +372,10 @@ const bool registered = oms::cli::RegisterCommand([](CLI::App& app, bool& as_jso
                   "ellipsoid; oms logs their object's, from the header or the catalog)");
   cmd->add_option("--mu-finger-static", options->mu_finger_static,
                   "static pusher-object coefficient >= --mu-finger (default: equal to it)");
+  cmd->add_option("--c-mm", options->c_mm,
+                  "with --limit-surface ellipsoid: the ellipsoid's c = m_max/f_max [mm], e.g. identified by "
+                  "oms identify (default: integrated from the outline)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--grid", options->grid_cells, "pressure grid cells per axis (exact limit surface)");
   cmd->add_option("--max-step-mm", options->max_step_mm, "longest replay step of the pusher path [mm] (default 0.5 for MIT files, "
                   "0.02 for oms logs)");

@@ -107,6 +107,14 @@ RodContact Contact(const geometry::Polygon& outline_O, const Eigen::Vector2d& p_
   return c;
 }
 
+// the ellipsoid of the uniform support about its centroid, or with the given c = m_max/f_max (identified)
+mechanics::PlanarSlidingModel EllipsoidFor(const geometry::Polygon& outline_O, const Eigen::Vector2d& p_OCentroid,
+                                           double c_m) {
+  const auto uniform = mechanics::EllipsoidalLimitSurface::ForPolygon(outline_O, p_OCentroid, 1.0, 1.0);
+  return std::isfinite(c_m) ? mechanics::PlanarSlidingModel(uniform.f_max(), c_m * uniform.f_max())
+                            : mechanics::PlanarSlidingModel(uniform);
+}
+
 mechanics::PressureDistribution UniformPressure(const geometry::Polygon& outline_O, const PushReplayParams& p) {
   p.Validate();
   return mechanics::PressureDistribution::Uniform(outline_O, 1.0, p.grid_cells);
@@ -163,6 +171,9 @@ void PushReplayParams::Validate() const {
   if (!std::isfinite(min_step_m) || min_step_m <= 0) fail("min_step_m", min_step_m, "> 0");
   if (!std::isfinite(max_step_m) || max_step_m < min_step_m) fail("max_step_m", max_step_m, ">= min_step_m");
   if (grid_cells < 4) fail("grid_cells", grid_cells, ">= 4");
+  if (!std::isnan(ellipsoid_c_m) && !(std::isfinite(ellipsoid_c_m) && ellipsoid_c_m > 0)) {
+    fail("ellipsoid_c_m", ellipsoid_c_m, "NaN (the outline's) or finite and > 0");
+  }
   if (!std::isfinite(max_initial_penetration_m) || max_initial_penetration_m < 0) {
     fail("max_initial_penetration_m", max_initial_penetration_m, ">= 0");
   }
@@ -175,7 +186,7 @@ PushReplayModel::PushReplayModel(geometry::Polygon outline_O, const PushReplayPa
       pressure_O_(UniformPressure(outline_O_, params_)),
       // the ellipsoid of the same uniform support, about its centre of pressure (the centroid); μ and f_n are 1
       // because both cancel out of the kinematics
-      ellipsoid_(mechanics::EllipsoidalLimitSurface::ForPolygon(outline_O_, p_OCentroid_, 1.0, 1.0)) {}
+      ellipsoid_(EllipsoidFor(outline_O_, p_OCentroid_, params_.ellipsoid_c_m)) {}
 
 PushReplayResult PushReplayModel::Replay(const PushRecording& rec) const {
   CheckTimes(rec.t_pusher_s, rec.p_WP.size(), "pusher stream");

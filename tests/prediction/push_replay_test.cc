@@ -137,6 +137,30 @@ TEST(push_replay, FrictionlessOffsetPushTurnsAtTheHandDerivedRate) {
   EXPECT_EQ(r.slipping_steps, r.pushing_steps);  // frictionless: the rod slides all along
 }
 
+// the ellipsoid's c can be set (an identified value): the outline's own c changes nothing, a smaller c turns the
+// object more readily (less torque to turn it per unit force), as the sticking solver says for that ellipsoid
+TEST(push_replay, TheEllipsoidsCCanBeSet) {
+  const Polygon square = Polygon::Rectangle(kSide, kSide);
+  const double c_outline =
+      mechanics::EllipsoidalLimitSurface::ForPolygon(square, Eigen::Vector2d::Zero(), 1.0, 1.0).c();
+  const double y_c = 0.02, push = 1e-3;
+  const Eigen::Vector2d from(-kSide / 2 - kRadius, y_c);
+  const PushRecording rec = StraightPush(from, from + Eigen::Vector2d(push, 0), Pose2(), Pose2());
+  PushReplayParams p = Params(LimitSurfaceKind::kEllipsoid, 5.0);
+  const double theta_default = PushReplayModel(square, p).Replay(rec).X_WO_predicted.theta();
+  p.ellipsoid_c_m = c_outline;
+  EXPECT_NEAR(PushReplayModel(square, p).Replay(rec).X_WO_predicted.theta(), theta_default, 1e-15);
+  p.ellipsoid_c_m = 0.7 * c_outline;
+  const double theta_small = PushReplayModel(square, p).Replay(rec).X_WO_predicted.theta();
+  const mechanics::StickingTwistResult s = mechanics::SolveStickingTwist(
+      mechanics::EllipsoidalLimitSurface(1.0, 0.7 * c_outline), {-kSide / 2, y_c}, {1.0, 0.0});
+  ASSERT_EQ(s.status, mechanics::ContactSolveStatus::kConverged);
+  EXPECT_NEAR(theta_small, s.V_WO_O.w * push, 0.01 * std::abs(s.V_WO_O.w * push));
+  EXPECT_LT(theta_small, theta_default);  // clockwise, and more of it
+  p.ellipsoid_c_m = -0.01;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+}
+
 TEST(push_replay, InitialOverlapIsAbsorbedNotPushed) {
   // the recorded rod starts 1 mm inside the outline (a tracking offset): with absorption the first step does not
   // kick the object, and pushing 10 mm through the centre moves it 10 mm; without, it moves 11 mm

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -73,6 +74,9 @@ struct PushReplayParams {
   double max_initial_penetration_m = 3e-3;
   /// Keep the predicted pose at the start and after every pusher sample (PushReplayResult::path_*), for plots.
   bool record_path = false;
+  /// kEllipsoid only: c = m_max/f_max of the ellipsoid [m]; NaN: the uniform support's, integrated from the outline.
+  /// Set it to an identified c (oms identify) to replay with it.
+  double ellipsoid_c_m = std::numeric_limits<double>::quiet_NaN();
 
   /// @throws std::invalid_argument naming the field unless 0 ≤ mu_finger ≤ mu_finger_static, radius ≥ 0, 0 < min_step ≤ max_step,
   ///         grid_cells ≥ 4, max_initial_penetration_m ≥ 0, all finite.
