@@ -142,6 +142,8 @@ void PushControllerParams::Validate() const {
   Require(std::isfinite(near_distance_m) && near_distance_m > 0, "near_distance_m", near_distance_m, "> 0");
   Require(std::isfinite(approach_line_m) && approach_line_m >= 0, "approach_line_m", approach_line_m, ">= 0");
   Require(std::isfinite(cone_margin) && cone_margin >= 0 && cone_margin < 1, "cone_margin", cone_margin, "in [0, 1)");
+  Require(std::isfinite(cone_static_share) && cone_static_share >= 0 && cone_static_share <= 1, "cone_static_share",
+          cone_static_share, "in [0, 1]");
   Require(std::isfinite(corner_margin_m) && corner_margin_m >= 0, "corner_margin_m", corner_margin_m, ">= 0");
   Require(std::isfinite(push_angle_share) && push_angle_share >= 0 && push_angle_share <= 1, "push_angle_share",
           push_angle_share, "in [0, 1]");
@@ -164,7 +166,10 @@ PushController::PushController(const models::BoxModel& model, const PushControll
     : model_(model),
       params_(params),
       c2_(model.sliding().c() * model.sliding().c()),
-      mu_eff_((1.0 - params.cone_margin) * model.params().mu_finger.mu_kinetic) {
+      mu_eff_((1.0 - params.cone_margin) *
+              (model.params().mu_finger.mu_kinetic +
+               params.cone_static_share *
+                   std::max(0.0, model.params().mu_finger.mu_static - model.params().mu_finger.mu_kinetic))) {
   params_.Validate();
 }
 

@@ -31,14 +31,22 @@ void QuasiStaticOptions::Validate() const {
 EllipsoidSlidingPhysics::EllipsoidSlidingPhysics(const models::BoxModel& model)
     : limit_surface_(model.limit_surface()),
       sliding_(model.limit_surface()),
-      mu_finger_(model.params().mu_finger.mu_kinetic),
+      mu_finger_kinetic_(model.params().mu_finger.mu_kinetic),
+      mu_finger_static_(std::max(model.params().mu_finger.mu_static, model.params().mu_finger.mu_kinetic)),
       static_to_kinetic_(model.params().mu_table.mu_kinetic > 0
                              ? model.params().mu_table.mu_static / model.params().mu_table.mu_kinetic
                              : 1.0) {}
 
 ContactSolution EllipsoidSlidingPhysics::Solve(const geometry::Pose2& /*X_WO*/, const Eigen::Vector2d& p_OC,
                                                const Eigen::Vector2d& n_C_O, const Eigen::Vector2d& v_F_O) {
-  const mechanics::PushResult push = sliding_.CalcPush(p_OC, n_C_O, v_F_O, mu_finger_);
+  // stuck: the static cone holds it; once it slips it slides on the kinetic edge until the kinetic cone holds it
+  mechanics::PushResult push =
+      sliding_.CalcPush(p_OC, n_C_O, v_F_O, finger_slipping_ ? mu_finger_kinetic_ : mu_finger_static_);
+  if (!finger_slipping_ && push.mode != mechanics::ContactMode::kSticking &&
+      push.mode != mechanics::ContactMode::kSeparating && mu_finger_static_ > mu_finger_kinetic_) {
+    push = sliding_.CalcPush(p_OC, n_C_O, v_F_O, mu_finger_kinetic_);
+  }
+  finger_slipping_ = push.mode != mechanics::ContactMode::kSticking && push.mode != mechanics::ContactMode::kSeparating;
   ContactSolution s;
   s.mode = push.mode;
   if (push.mode == mechanics::ContactMode::kSeparating) return s;

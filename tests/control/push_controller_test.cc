@@ -88,6 +88,22 @@ TEST(PushLawDerivation, AuxiliaryDirectionRateIsItsDerivativeAlongThePath) {
   EXPECT_NEAR(AuxiliaryDirection(-0.3, 0.003, 2.5), 2.5 * std::atan2(-0.003, 0.3), 5e-6);  // (k³ − k) η³/3 apart
 }
 
+// the cone's coefficient: the margin off μ_k + share (μ_s − μ_k), a stuck finger holding up to μ_s
+TEST(PushController, TheConeUsesTheKineticAndStaticFriction) {
+  const models::BoxModel m = Catalog("ice-tea");  // μ_s 0.693, μ_k 0.567
+  PushControllerParams p;
+  EXPECT_EQ(p.cone_margin, 0.1);
+  EXPECT_EQ(p.cone_static_share, 0.5);
+  EXPECT_NEAR(PushController(m, p).ConeHalfAngle(), std::atan(0.9 * (0.567 + 0.5 * (0.693 - 0.567))), 1e-12);
+  p.cone_static_share = 0.0;
+  EXPECT_NEAR(PushController(m, p).ConeHalfAngle(), std::atan(0.9 * 0.567), 1e-12);
+  p.cone_static_share = 1.0;
+  p.cone_margin = 0.3;
+  EXPECT_NEAR(PushController(m, p).ConeHalfAngle(), std::atan(0.7 * 0.693), 1e-12);
+  p.cone_static_share = 1.5;
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+}
+
 TEST(InitialPushingPoint, TheLineFromTheGoalThroughOHitsTheFarFace) {
   const models::BoxModel model = Catalog("ice-tea");
   // goal straight ahead in +x: push the −x face at its centre
@@ -171,19 +187,22 @@ TEST_F(PushControllerTest, TurnsTowardsTheAuxiliaryDirectionAndStaysInTheCone) {
   const Eigen::Vector2d v_O = X.RotateToChild(c.v_WF);
   const Eigen::Vector3d V = model_.sliding().CalcM(p_OC) * v_O;
   EXPECT_GT(V.z(), 0.0);
-  // the command sticks with the believed friction (the cone with the margin is inside the full cone)
+  // the command sticks with the believed static friction, which holds a stuck finger (the law's cone lies inside)
   const mechanics::MotionCone cone =
-      model_.sliding().CalcMotionCone(p_OC, n_in, model_.params().mu_finger.mu_kinetic);
+      model_.sliding().CalcMotionCone(p_OC, n_in, model_.params().mu_finger.mu_static);
   EXPECT_EQ(cone.Classify(v_O), mechanics::ContactMode::kSticking);
   // a goal far to the side asks for more than the cone: the command is cut to the cone's edge (with the margin)
   const PushCommand hard = controller_.Compute(X, p_WF, kRadius, Pose2(0.6, 0.3, 0.0));
   EXPECT_TRUE(hard.cone_limited);
-  // on the reduced cone's edge: its force direction leans atan((1 − margin) μ) from the normal
+  // on the reduced cone's edge: its force direction leans atan((1 − margin)(μ_k + share (μ_s − μ_k))) from the normal
   const Eigen::Vector2d v_hard = X.RotateToChild(hard.v_WF);
   EXPECT_EQ(cone.Classify(v_hard), mechanics::ContactMode::kSticking);
   const Eigen::Vector2d F = model_.sliding().CalcB(p_OC).inverse() * v_hard;
+  const auto& mu = model_.params().mu_finger;
   EXPECT_NEAR(std::abs(F.y() / F.x()),
-              (1.0 - controller_.params().cone_margin) * model_.params().mu_finger.mu_kinetic, 1e-9);
+              (1.0 - controller_.params().cone_margin) *
+                  (mu.mu_kinetic + controller_.params().cone_static_share * (mu.mu_static - mu.mu_kinetic)),
+              1e-9);
 }
 
 TEST_F(PushControllerTest, StopsOnPositionAndOrientation) {

@@ -26,7 +26,10 @@ TEST(CurvatureCapacity, IsTheTurnOfAPushAlongTheMotionConeEdge) {
   for (const char* name : {"ice-tea", "coffee", "cereal"}) {
     const models::BoxModel model = Catalog(name);
     const PushController controller(model);
-    const double mu_eff = (1.0 - controller.params().cone_margin) * model.params().mu_finger.mu_kinetic;
+    // the cone's coefficient: (1 − margin)(μ_k + share (μ_s − μ_k)) (PushControllerParams)
+    const auto& mu = model.params().mu_finger;
+    const double mu_eff = (1.0 - controller.params().cone_margin) *
+                          (mu.mu_kinetic + controller.params().cone_static_share * (mu.mu_static - mu.mu_kinetic));
     const double half_x = 0.5 * model.params().dimensions_m.x(), half_y = 0.5 * model.params().dimensions_m.y();
     for (double u : {-0.6, -0.3, 0.0, 0.3, 0.6}) {
       const Eigen::Vector2d p(u * half_x, -half_y);  // the −y face, inward normal +y

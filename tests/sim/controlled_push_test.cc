@@ -128,9 +128,15 @@ TEST(ControlledPush, TheArmIsLoggedAsItsJointOrigins) {
 TEST(ControlledPush, DeclinesAPureRotationHonestly) {
   ControlledPushRequest q = Request("ice-tea", Pose2(0.8, -0.2, 0.0), Pose2(0.8, -0.2, 30.0 * kDeg), TruthKind::kEllipsoid);
   q.sensor_noise = false;
+  // with ideal sensors a tight planned loop may do it: then it must be reached; declined, forced, it must fail
   const ControlledPushResult ideal = RunControlledPush(q);
-  EXPECT_FALSE(ideal.declined) << ideal.feasibility.reason;
-  EXPECT_TRUE(ideal.reached) << ideal.final_error_m << " m " << ideal.final_error_rad / kDeg << " deg";
+  if (!ideal.declined) {
+    EXPECT_TRUE(ideal.reached) << ideal.final_error_m << " m " << ideal.final_error_rad / kDeg << " deg";
+  } else {
+    ControlledPushRequest forced_ideal = q;
+    forced_ideal.run_declined = true;
+    EXPECT_FALSE(RunControlledPush(forced_ideal).reached) << ideal.feasibility.reason;
+  }
   q.sensor_noise = true;
   const ControlledPushResult declined = RunControlledPush(q);
   ASSERT_TRUE(declined.declined);

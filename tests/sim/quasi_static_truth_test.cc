@@ -91,6 +91,33 @@ TEST(QuasiStaticTruth, EllipsoidTruthReproducesTheModelRollout) {
   EXPECT_LT(r.final.X_WO.theta(), -0.1);  // contact at +y pushing +x: clockwise
 }
 
+// the own model's finger friction has the exact truth's rule: stuck under μ_s, slipping on μ_k, re-stuck under μ_k
+TEST(QuasiStaticTruth, EllipsoidFingerSticksUnderStaticAndReSticksUnderKinetic) {
+  const BoxModel m(*FindCatalogObject("ice-tea"));  // finger μ_s 0.693, μ_k 0.567
+  const Eigen::Vector2d p_OC(-0.045, 0.0), n(1.0, 0.0);
+  const auto mode = [&](double mu, double t) { return m.sliding().CalcPush(p_OC, n, Eigen::Vector2d(1.0, t), mu).mode; };
+  // a finger velocity the static cone holds and the kinetic one does not, and one neither holds
+  double t_between = -1.0, t_beyond = -1.0;
+  for (double t = 0.0; t < 5.0; t += 0.01) {
+    if (t_between < 0 && mode(0.567, t) != mechanics::ContactMode::kSticking) t_between = t;
+    if (t_beyond < 0 && mode(0.693, t) != mechanics::ContactMode::kSticking) t_beyond = t + 0.05;
+  }
+  ASSERT_GT(t_between, 0.0);
+  ASSERT_GT(t_beyond, t_between);
+  ASSERT_EQ(mode(0.693, t_between), mechanics::ContactMode::kSticking);
+  EllipsoidSlidingPhysics physics(m);
+  const auto step = [&](double t) { return physics.Solve(geometry::Pose2(), p_OC, n, Eigen::Vector2d(1.0, t)).mode; };
+  EXPECT_EQ(step(t_between), mechanics::ContactMode::kSticking);   // stuck: μ_s holds it
+  EXPECT_NE(step(t_beyond), mechanics::ContactMode::kSticking);    // beyond μ_s: it slips …
+  EXPECT_NE(step(t_between), mechanics::ContactMode::kSticking);   // … and keeps slipping above μ_k
+  EXPECT_EQ(step(0.0), mechanics::ContactMode::kSticking);         // inside μ_k: stuck again
+  EXPECT_EQ(step(t_between), mechanics::ContactMode::kSticking);
+  EXPECT_NE(step(t_beyond), mechanics::ContactMode::kSticking);
+  EXPECT_EQ(physics.Solve(geometry::Pose2(), p_OC, n, Eigen::Vector2d(-1.0, 0.0)).mode,
+            mechanics::ContactMode::kSeparating);                   // leaving the face clears the slip
+  EXPECT_EQ(step(t_between), mechanics::ContactMode::kSticking);
+}
+
 TEST(QuasiStaticTruth, CornerContactPushesWithoutPenetration) {
   const BoxModel m(*FindCatalogObject("ice-tea"));
   auto truth = EllipsoidTruth(m);

@@ -75,7 +75,10 @@ struct PushControllerParams {
   double heading_saturation_rad = 0.15;  ///< ξ at which the heading correction uses the whole motion cone [rad]
   double near_distance_m = 0.04;      ///< below this, blend to tracking the goal's approach line [m]
   double approach_line_m = 0.0;       ///< the far law aims this far before the goal on its approach line [m]
-  double cone_margin = 0.2;           ///< fraction of the finger friction cone kept in reserve (0…1)
+  double cone_margin = 0.1;           ///< fraction of the finger friction cone kept in reserve (0…1)
+  /// The cone's friction coefficient: μ_k + share (μ_s − μ_k) of the believed finger friction (0: kinetic, 1:
+  /// static). A stuck finger stays stuck up to μ_s; once it slips it needs μ_k to re-stick (docs/control.md).
+  double cone_static_share = 0.5;
   double corner_margin_m = 0.012;     ///< keep the contact this far from a face end [m]
   /// the initial push line through O makes at most this share of the friction cone's half-angle with the normal
   double push_angle_share = 0.25;

@@ -27,7 +27,9 @@ struct QuasiStaticOptions {
   void Validate() const;
 };
 
-/// The ellipsoidal limit surface with the finger's kinetic friction: the controller's own model (seed eq. 4.22–4.25).
+/// The ellipsoidal limit surface with Coulomb friction at the finger: the controller's own model (seed eq. 4.22–4.25).
+/// The finger's friction has the rule of the exact truth (ExactSlidingPhysics): a stuck finger stays stuck while
+/// the force is inside the μ_s cone, slips on the μ_k edge, re-sticks inside the μ_k cone; separating clears it.
 /// The sliding load is on the kinetic ellipsoid; the break-away load is that load scaled by μs/μk of the table.
 class EllipsoidSlidingPhysics final : public SlidingPhysics {
  public:
@@ -40,8 +42,10 @@ class EllipsoidSlidingPhysics final : public SlidingPhysics {
  private:
   mechanics::EllipsoidalLimitSurface limit_surface_;
   mechanics::PlanarSlidingModel sliding_;
-  double mu_finger_;
+  double mu_finger_kinetic_;
+  double mu_finger_static_;
   double static_to_kinetic_;
+  bool finger_slipping_ = false;
 };
 
 /// A quasi-static world for a box: the finger sphere touches the box's sides (contact found with the finger radius
