@@ -160,7 +160,6 @@ json RunExplore(const ExploreCli& o) {
   out["mass_uncorrected_kg"] = ScalarJson(tilt_raw.mass, truth.mass_kg);
   json g = ScalarJson(gain, 1.0 + oms::sim::ForceSensorParams{}.scale_error);
   g["source"] = gain_source;
-  if (gain_source != "measured now" && gain.ok()) g["std"] = gain.std;
   out["force_gain"] = g;
   out["mu_table_static"] = ScalarJson(table_friction.mu_static, truth.mu_table.mu_static);
   out["mu_table_kinetic"] = ScalarJson(table_friction.mu_kinetic, truth.mu_table.mu_kinetic);

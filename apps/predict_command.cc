@@ -208,15 +208,14 @@ json RunPredict(const PredictOptions& o) {
         log_params.max_step_m = oms::prediction::kOmsLogMaxStep_m;
         log_params.min_step_m = std::min(log_params.min_step_m, log_params.max_step_m);
       }
-      f = oms::prediction::ReplayOmsLog(log, log_params, o.mu_finger.has_value(), reference, &used);
+      PushReplayParams p;
+      f = oms::prediction::ReplayOmsLog(log, log_params, o.mu_finger.has_value(), reference, &used, &p);
       json info = {{"kind", "oms-log"}, {"reference", used}};
       if (f.result) {
-        const auto p = oms::prediction::ReplayParamsFromSimLog(oms::sim::ReadSimLogFile(log), params,
-                                                               o.mu_finger.has_value());
         info["mu_finger"] = p.mu_finger;
         info["mu_finger_static"] = p.mu_finger_static;
         info["pusher_radius_m"] = p.pusher_radius_m;
-        info["max_step_mm"] = log_params.max_step_m * 1e3;
+        info["max_step_mm"] = p.max_step_m * 1e3;
       }
       oms_log_info[replays.size()] = info;
       replays.push_back(std::move(f));

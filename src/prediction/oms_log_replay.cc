@@ -122,7 +122,7 @@ PushReplayParams ReplayParamsFromSimLog(const sim::SimLog& log, const PushReplay
 }
 
 FileReplay ReplayOmsLog(const std::string& path, const PushReplayParams& params, bool keep_mu,
-                        LogReference reference, std::string* reference_used) {
+                        LogReference reference, std::string* reference_used, PushReplayParams* params_used) {
   FileReplay f;
   f.path = path;
   try {
@@ -137,6 +137,7 @@ FileReplay ReplayOmsLog(const std::string& path, const PushReplayParams& params,
     const PushReplayModel model(geometry::Polygon::Rectangle(lx, ly), p);
     f.dropped_samples = recording.dropped_samples;
     f.result = model.Replay(recording);
+    if (params_used != nullptr) *params_used = p;
   } catch (const std::exception& e) {
     const std::string what = e.what();
     f.error = what.rfind(path, 0) == 0 ? what : path + ": " + what;

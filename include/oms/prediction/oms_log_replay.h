@@ -49,8 +49,10 @@ PushReplayParams ReplayParamsFromSimLog(const sim::SimLog& log, const PushReplay
 /// Replays one oms log: the outline is the header's object_lx_m × object_ly_m rectangle about O (the box's
 /// geometric centre, where the logged poses are), `params` as ReplayParamsFromSimLog. Never throws for bad input:
 /// a log that cannot be read, lacks what the replay needs or has invalid streams gives an entry with `error` set
-/// (one line, naming the file). FileReplay::shape is the header's object name.
+/// (one line, naming the file). FileReplay::shape is the header's object name. `reference_used` and `params_used`
+/// (if not null) receive the reference and the parameters the replay ran with (unchanged when it failed).
 FileReplay ReplayOmsLog(const std::string& path, const PushReplayParams& params, bool keep_mu,
-                        LogReference reference = LogReference::kAuto, std::string* reference_used = nullptr);
+                        LogReference reference = LogReference::kAuto, std::string* reference_used = nullptr,
+                        PushReplayParams* params_used = nullptr);
 
 }  // namespace oms::prediction
