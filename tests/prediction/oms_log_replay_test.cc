@@ -89,6 +89,36 @@ TEST(OmsLogReplay, ASimulatedPushReplaysOntoTheTruth) {
   std::filesystem::remove(path);
 }
 
+// the smoothing is a local linear fit: a constant-velocity path comes back exactly (ends included), and
+// alternating ±0.2 mm noise on it shrinks by about the square root of the 11 samples in a ±50 ms window
+TEST(OmsLogReplay, TheFingerSmoothingKeepsALineAndShrinksNoise) {
+  sim::SimLog log;
+  log.source = "line";
+  for (int i = 0; i < 200; ++i) {
+    sim::FingerReading r;
+    r.stamp_s = 0.01 * i;
+    r.p_WF = Eigen::Vector3d(0.5 + 0.02 * r.stamp_s, -0.1 + 0.01 * r.stamp_s, 0.05);
+    log.finger.push_back(r);
+    sim::CameraReading c;
+    c.stamp_s = r.stamp_s;
+    log.camera.push_back(c);
+  }
+  const PushRecording clean = RecordingFromSimLog(log, LogReference::kCamera);
+  ASSERT_EQ(clean.p_WP.size(), 200u);
+  for (std::size_t i = 0; i < clean.p_WP.size(); ++i) {
+    EXPECT_NEAR((clean.p_WP[i] - log.finger[i].p_WF.head<2>()).norm(), 0.0, 1e-12) << i;
+  }
+  sim::SimLog noisy = log;
+  for (std::size_t i = 0; i < noisy.finger.size(); ++i) noisy.finger[i].p_WF.x() += (i % 2 == 0 ? 2e-4 : -2e-4);
+  const PushRecording smoothed = RecordingFromSimLog(noisy, LogReference::kCamera);
+  for (std::size_t i = 10; i + 10 < smoothed.p_WP.size(); ++i) {
+    EXPECT_LT(std::abs(smoothed.p_WP[i].x() - log.finger[i].p_WF.x()), 2e-4 / 5.0) << i;
+  }
+  // 0: the raw readings
+  const PushRecording raw = RecordingFromSimLog(noisy, LogReference::kCamera, 10, nullptr, 0.0);
+  EXPECT_EQ(raw.p_WP[7].x(), noisy.finger[7].p_WF.x());
+}
+
 TEST(OmsLogReplay, AgainstTheCameraTheErrorIsTheCamerasToo) {
   const std::string path = RecordPush("camera_only.jsonl", /*log_truth=*/false);
   std::string used;
