@@ -84,6 +84,7 @@ void PoseFilterParams::Validate() const {
   RequirePositive(touch_std_m, "touch_std_m");
   RequireShare(parameter_uncertainty, "parameter_uncertainty");
   RequireNonNegative(model_error, "model_error");
+  RequireNonNegative(parameter_walk, "parameter_walk");
   RequirePositive(model_correlation_s, "model_correlation_s");
   RequireNonNegative(rest_walk_m, "rest_walk_m");
   RequireNonNegative(rest_walk_rad, "rest_walk_rad");
@@ -101,9 +102,7 @@ void PoseFilterParams::Validate() const {
 }
 
 PoseFilter::PoseFilter(const models::BoxModel& believed, const PoseFilterParams& params)
-    : model_(believed),
-      params_(params),
-      sliding_c_(believed.sliding().f_max(), believed.sliding().m_max() * (1.0 + params.parameter_uncertainty)) {
+    : model_(believed), params_(params) {
   params_.Validate();
 }
 
@@ -133,14 +132,18 @@ double PoseFilter::TouchWindow(const FingerInput& in) const {
   return std::max(params_.touch_window_m, 3.0 * std::sqrt(std::max(S, 0.0)));
 }
 
-Mat3 PoseFilter::Advance(const FingerInput& in) {
+PoseFilter::Covariance PoseFilter::Advance(const FingerInput& in) {
   const double dt = in.t_s - t_;
   t_ = in.t_s;
-  Mat3 M = Mat3::Identity();
+  Covariance M = Covariance::Identity();
   if (!(dt > 0.0)) return M;
   const Vec3 pose = x_.head<3>();
-  const mechanics::PlanarSlidingModel& sliding = model_.sliding();
-  const double mu = model_.params().mu_finger.mu_kinetic;
+  const double u = params_.parameter_uncertainty;
+  // the model at the estimated parameters: c = ĉ (1 + ε_c) through m_max, μ = μ̂ (1 + ε_μ) (kept within ×[0.5, 2])
+  const double scale_c = params_.estimate_parameters ? std::clamp(1.0 + x_(7), 0.5, 2.0) : 1.0;
+  const double scale_mu = params_.estimate_parameters ? std::clamp(1.0 + x_(8), 0.5, 2.0) : 1.0;
+  const mechanics::PlanarSlidingModel sliding(model_.sliding().f_max(), model_.sliding().m_max() * scale_c);
+  const double mu = model_.params().mu_finger.mu_kinetic * scale_mu;
   Vec3 V;
   touch_window_m_ = TouchWindow(in);
   pushing_ = PredictTwist(sliding, mu, pose, in, V);
@@ -161,25 +164,42 @@ Mat3 PoseFilter::Advance(const FingerInput& in) {
     }
     x_.head<3>() = moved;
     x_(2) = geometry::WrapAngle(x_(2));
-    // the model's uncertainty: its twist's sensitivity to the believed c and μ_finger (uniform ±u: variance u²/3),
-    // and unmodelled motion; an error that persists over model_correlation_s, as white noise of that intensity
+    // the twist's sensitivity to c and μ_finger: secants over ±u (a friction change can switch stick and slip, so a
+    // derivative would say nothing about the next few per cent)
+    const mechanics::PlanarSlidingModel sliding_c(model_.sliding().f_max(),
+                                                  model_.sliding().m_max() * (scale_c + u));
     Vec3 V_c = V, V_mu = V;
-    if (!PredictTwist(sliding_c_, mu, pose, in, V_c)) V_c = V;
-    if (!PredictTwist(sliding, mu * (1.0 + params_.parameter_uncertainty), pose, in, V_mu)) V_mu = V;
+    if (!PredictTwist(sliding_c, mu, pose, in, V_c)) V_c = V;
+    if (!PredictTwist(sliding, model_.params().mu_finger.mu_kinetic * (scale_mu + u), pose, in, V_mu)) V_mu = V;
     const Vec3 dV_c = V_c - V, dV_mu = V_mu - V;
     const double speed = V.head<2>().norm();
     const double e = params_.model_error;
     const Vec3 model_std(e * speed, e * speed, e * (std::abs(V(2)) + 0.5 * speed / sliding.c()));
-    Mat3 Q_V = (dV_c * dV_c.transpose() + dV_mu * dV_mu.transpose()) / 3.0;
-    Q_V.diagonal() += model_std.cwiseAbs2();
     Mat3 G = Mat3::Identity();
     G.topLeftCorner<2, 2>() = Rot(pose.z());
+    Mat3 Q_V = Mat3::Zero();
+    Q_V.diagonal() = model_std.cwiseAbs2();
+    // ∂(pose step)/∂(ε_c, ε_μ) to first order in dt; zero when the parameters are not estimated
+    Eigen::Matrix<double, 3, 2> E = Eigen::Matrix<double, 3, 2>::Zero();
+    if (params_.estimate_parameters && u > 0.0) {
+      E.col(0) = G * dV_c * (dt / u);
+      E.col(1) = G * dV_mu * (dt / u);
+      const double walk = params_.parameter_walk * params_.parameter_walk * dt;
+      Q(7, 7) = walk;
+      Q(8, 8) = walk;
+    } else {
+      // the model's uncertainty as noise: the sensitivity to the believed c and μ_finger (uniform ±u: variance u²/3)
+      Q_V += (dV_c * dV_c.transpose() + dV_mu * dV_mu.transpose()) / 3.0;
+    }
+    // unmodelled motion: an error that persists over model_correlation_s, as white noise of that intensity
     Q.topLeftCorner<3, 3>() = G * Q_V * G.transpose() * (params_.model_correlation_s * dt);
-    // P ← F P Fᵀ + Q on the pose block and its cross terms (the other states do not move)
-    const Eigen::Matrix<double, 3, kStateSize> FP = F * P_.topRows<3>();
-    P_.topRows<3>() = FP;
-    P_.leftCols<3>() = P_.leftCols<3>() * F.transpose();
-    M = F;
+    // P ← Φ P Φᵀ + Q with Φ = [F 0 E; 0 I 0; 0 0 I] (pose rows: F over the pose, E over ε; the rest does not move)
+    const Eigen::Matrix<double, 3, kStateSize> top = F * P_.topRows<3>() + E * P_.bottomRows<2>();
+    P_.topRows<3>() = top;
+    const Eigen::Matrix<double, kStateSize, 3> left = P_.leftCols<3>() * F.transpose() + P_.rightCols<2>() * E.transpose();
+    P_.leftCols<3>() = left;
+    M.topLeftCorner<3, 3>() = F;
+    M.topRightCorner<3, 2>() = E;
   } else {
     Q(0, 0) = Q(1, 1) = params_.rest_walk_m * params_.rest_walk_m * dt;
     Q(2, 2) = params_.rest_walk_rad * params_.rest_walk_rad * dt;
@@ -216,14 +236,15 @@ Mat3 PoseFilter::Advance(const FingerInput& in) {
       x_ += K * (-gap);
       x_(2) = geometry::WrapAngle(x_(2));
       P_ -= K * PH.transpose();
-      M = (Mat3::Identity() - K.head<3>() * H.head<3>()) * M;
+      // (I − K H) M as a rank-one update
+      M -= K * (H * M);
     }
   }
   P_ = 0.5 * (P_ + P_.transpose());
   return M;
 }
 
-void PoseFilter::Record(const FingerInput& in, const Mat3& M) {
+void PoseFilter::Record(const FingerInput& in, const Covariance& M) {
   head_ = (head_ + 1) % kHistory;
   history_[head_] = Step{t_, in, x_, P_, M};
   size_ = std::min(size_ + 1, kHistory);
@@ -240,7 +261,7 @@ void PoseFilter::Propagate(const FingerInput& in) {
     t_ = in.t_s;
     return;
   }
-  const Mat3 M = Advance(in);
+  const Covariance M = Advance(in);
   Record(in, M);
 }
 
@@ -262,13 +283,14 @@ CameraInnovation PoseFilter::OnCamera(const sim::CameraReading& frame) {
     // pose = h⁻¹(z, b): ∂pose/∂b = −J_b with J_b = [I₂ ẑ×p; 0 0 1] over (t_x, t_y, φ)
     Eigen::Matrix3d Jb = Eigen::Matrix3d::Identity();
     Jb.block<2, 1>(0, 2) = Perp(p);
+    constexpr int kRest = kStateSize - 3;  // calibration, face offset, parameter errors
     const Mat3 Pb = P_.block<3, 3>(3, 3);
-    const Eigen::Matrix<double, 3, 4> Pb_rest = P_.block<3, 4>(3, 3);
+    const Eigen::Matrix<double, 3, kRest> Pb_rest = P_.block<3, kRest>(3, 3);
     P_.topRows<3>().setZero();
     P_.leftCols<3>().setZero();
     P_.topLeftCorner<3, 3>() = R + Jb * Pb * Jb.transpose();
-    P_.block<3, 4>(0, 3) = -Jb * Pb_rest;
-    P_.block<4, 3>(3, 0) = P_.block<3, 4>(0, 3).transpose();
+    P_.block<3, kRest>(0, 3) = -Jb * Pb_rest;
+    P_.block<kRest, 3>(3, 0) = P_.block<3, kRest>(0, 3).transpose();
   };
 
   if (!initialized_) {
@@ -278,12 +300,15 @@ CameraInnovation PoseFilter::OnCamera(const sim::CameraReading& frame) {
     P_(3, 3) = P_(4, 4) = b2;
     P_(5, 5) = params_.yaw_bias_prior_std_rad * params_.yaw_bias_prior_std_rad;
     P_(6, 6) = params_.face_offset_prior_std_m * params_.face_offset_prior_std_m;
+    if (params_.estimate_parameters) {
+      P_(7, 7) = P_(8, 8) = params_.parameter_uncertainty * params_.parameter_uncertainty / 3.0;
+    }
     seed_from(z);
     initialized_ = true;
     t_ = std::max(t_, frame.stamp_s);
     head_ = -1;
     size_ = 0;
-    Record(FingerInput{t_}, Mat3::Identity());
+    Record(FingerInput{t_}, Covariance::Identity());
     last_frame_stamp_ = frame.stamp_s;
     return out;
   }
@@ -302,7 +327,7 @@ CameraInnovation PoseFilter::OnCamera(const sim::CameraReading& frame) {
   }
   const int j = (head_ - back + kHistory) % kHistory;
   // the pose error's transfer from the previous frame's stamp to this one
-  Mat3 transfer = Mat3::Identity();
+  Covariance transfer = Covariance::Identity();
   for (int i = size_ - 1; i >= back; --i) {
     const Step& s = history_[(head_ - i + kHistory) % kHistory];
     if (s.t > last_frame_stamp_ + 1e-9 && s.t <= frame.stamp_s + 1e-9) transfer = s.M * transfer;
@@ -334,7 +359,10 @@ CameraInnovation PoseFilter::OnCamera(const sim::CameraReading& frame) {
   out.nu = nu;
   out.S = S;
   out.H = H.leftCols<3>();
-  out.transfer = transfer;
+  out.transfer = transfer.topLeftCorner<3, 3>();
+  out.full_state = true;
+  out.H_full = H;
+  out.transfer_full = transfer;
   out.nis = nis;
   if (nis > params_.gate_nis) {
     // an outlier, or the first frame after the object jumped: hold it back; frames that agree in a row re-seed
@@ -362,6 +390,7 @@ CameraInnovation PoseFilter::OnCamera(const sim::CameraReading& frame) {
     P_ = 0.5 * (P_ + P_.transpose());
     out.applied = true;
     out.A = Mat3::Identity() - K.topRows<3>() * out.H;
+    out.A_full = Covariance::Identity() - K * H;
     ++applied_;
   }
   history_[j].x = x_;
@@ -387,7 +416,7 @@ void PoseFilter::ApplyJump(const Vec3& jump, const Mat3& covariance) {
   size_ = 0;
   FingerInput present;
   present.t_s = t_;
-  Record(present, Mat3::Identity());
+  Record(present, Covariance::Identity());
   last_frame_stamp_ = t_;
   consecutive_gated_ = 0;
 }

@@ -221,6 +221,70 @@ TEST(PoseFilter, GatesAnOutlierAndReseedsOnAJump) {
   EXPECT_NEAR(filter.estimate().y(), moved.y(), 1e-3);
 }
 
+// An off-centre sticking push of an object whose c is 15 % larger than believed: the truth turns more slowly than the
+// believed model says (the same kinematics with m_max × 1.15, so the error is a parameter error and nothing else).
+// Returns the filter's ε_c at the end and its std, and the RMS yaw error over the last 2 s.
+struct LearnedC {
+  double eps_c = 0.0, std_c = 0.0, rms_yaw_rad = 0.0;
+};
+LearnedC PushWithWrongC(double c_scale, bool estimate_parameters) {
+  const models::BoxModel model = IceTea();
+  const mechanics::PlanarSlidingModel truth_sliding(model.sliding().f_max(), model.sliding().m_max() * c_scale);
+  PoseFilterParams params;
+  params.estimate_parameters = estimate_parameters;
+  PoseFilter filter(model, params);
+  sim::Rng rng(11, 2);
+  geometry::Pose2 X(0.8, -0.2, 0.0);
+  const double radius = 0.01, speed = 0.04, half = 0.5 * model.params().dimensions_m.x();
+  const double lateral = 0.35 * model.params().dimensions_m.y();  // 0.35 of the face off centre
+  filter.OnCamera(Frame(0.0, X));
+  double sum_sq = 0.0;
+  int n = 0;
+  for (int k = 1; k <= 800; ++k) {  // 8 s at 100 Hz, camera frames at 1/7 of the steps (≈ 14 fps), no latency
+    const double t = 0.01 * k;
+    FingerInput in;
+    in.t_s = t;
+    in.p_WF = X * Eigen::Vector2d(-half - radius, lateral);
+    in.v_WF = X.RotateToParent(Eigen::Vector2d(speed, 0.0));
+    in.radius_m = radius;
+    in.touching = true;
+    Eigen::Vector3d V;
+    if (!PredictPushTwist(model.support_O(), truth_sliding, 10.0, PredictionInput::kFingerVelocity,
+                          params.pushing_test(), X, 0.0, in, V)) {
+      ADD_FAILURE() << "the finger does not push at t = " << t;
+      return {};
+    }
+    X = X.Integrate(geometry::Twist2(V), 0.01);
+    in.p_WF = X * Eigen::Vector2d(-half - radius, lateral);  // the finger sticks: it stays on the same point
+    filter.Propagate(in);
+    if (k % 7 == 0) {
+      const geometry::Pose2 z(X.x() + params.camera_xy_std_m * rng.Normal(0.0, 1.0),
+                              X.y() + params.camera_xy_std_m * rng.Normal(0.0, 1.0),
+                              X.theta() + params.camera_yaw_std_rad * rng.Normal(0.0, 1.0));
+      filter.OnCamera(Frame(t, z, 0.0, static_cast<std::uint64_t>(k)));
+    }
+    if (t > 6.0) {
+      sum_sq += std::pow(geometry::WrapAngle(filter.estimate().theta() - X.theta()), 2);
+      ++n;
+    }
+  }
+  return {filter.parameter_errors()(0), std::sqrt(filter.covariance()(7, 7)), std::sqrt(sum_sq / n)};
+}
+
+TEST(PoseFilter, LearnsAWrongCharacteristicLengthWhilePushing) {
+  const LearnedC wrong = PushWithWrongC(1.15, true);
+  const LearnedC right = PushWithWrongC(1.0, true);
+  const LearnedC not_estimated = PushWithWrongC(1.15, false);
+  // the prior says ±20 % uniform (std 0.115); eight seconds of an off-centre push tell the truth's +15 % (to ±0.05)
+  EXPECT_NEAR(wrong.eps_c, 0.15, 0.04);
+  EXPECT_LT(wrong.std_c, 0.06);
+  EXPECT_NEAR(right.eps_c, 0.0, 0.04);
+  // and knowing it, the filter tracks the yaw better than one that re-pays the parameter error on every step
+  // (measured: 0.30° vs 0.36° RMS over the last 2 s)
+  EXPECT_LT(wrong.rms_yaw_rad, 0.9 * not_estimated.rms_yaw_rad);
+  EXPECT_NEAR(not_estimated.eps_c, 0.0, 1e-12);  // not a state: stays zero
+}
+
 TEST(PoseFilter, StepsAndFramesAllocateNothing) {
   const models::BoxModel model = IceTea();
   PoseFilter filter(model);

@@ -25,9 +25,16 @@ struct PoseFilterParams {
   double touch_std_m = 5e-4;
   /// relative uncertainty of the believed c = m_max/f_max and μ_finger (uniform ±u: std u/√3 each)
   double parameter_uncertainty = 0.2;
+  /// estimate the relative errors of the believed c and μ_finger as two more states (ε_c, ε_μ: prior std u/√3,
+  /// observed while the finger pushes). A wrong parameter is a persistent model error: as a state it is learnt within
+  /// the first second of a push, instead of being re-paid as process noise on every step. false: the sensitivity
+  /// of the predicted twist to ±u enters the process noise instead (the filter of sessions 3–6)
+  bool estimate_parameters = true;
+  /// random walk of ε_c and ε_μ while pushing (the effective c changes as the pressure under the box shifts) [1/√s]
+  double parameter_walk = 0.01;
   /// unmodelled motion (the limit surface's true shape, table friction variation): relative std of the predicted
   /// twist, per component
-  double model_error = 0.15;
+  double model_error = 0.08;
   /// the model's error is correlated over about this long (it comes from wrong parameters, not white noise) [s].
   /// Shorter, the filter believes its prediction over several frames more than it should, and a persistent model
   /// error is taken for a camera calibration error (t, φ: the camera cannot tell them from a pose error) — measured on
@@ -58,17 +65,23 @@ struct PoseFilterParams {
   void Validate() const;
 };
 
+/// Size of the PoseFilter state (x, y, θ, t_x, t_y, φ, δ, ε_c, ε_μ).
+inline constexpr int kPoseFilterStateSize = 9;
+
 /// ∂h/∂x of the filter's touch measurement h = sd(p_WF) − r − δ (sd: the finger centre's signed distance from the face
 /// with outward unit normal n_W [W] of the object at `pose` (x, y, θ of X_WO)), over the PoseFilter state
-/// (pose, t_x, t_y, φ, δ): ∂sd/∂p = −n_W, ∂sd/∂θ = −n_W·(ẑ × (p_WF − p)), ∂h/∂δ = −1.
-Eigen::Matrix<double, 1, 7> TouchJacobian(const Eigen::Vector2d& n_W, const Eigen::Vector3d& pose,
+/// (pose, t_x, t_y, φ, δ, ε_c, ε_μ): ∂sd/∂p = −n_W, ∂sd/∂θ = −n_W·(ẑ × (p_WF − p)), ∂h/∂δ = −1.
+Eigen::Matrix<double, 1, kPoseFilterStateSize> TouchJacobian(const Eigen::Vector2d& n_W, const Eigen::Vector3d& pose,
                                           const Eigen::Vector2d& p_WF);
 
 /// One measurement update, for the perturbation monitor: innovation ν = z − h(x̂) with covariance S = H P Hᵀ + R at
-/// the measurement's time, and how the update moved the pose error: e⁺ = A e (A = I − K H on the pose block).
-/// `transfer` carries a pose error from the previous camera update's time to this one (propagation and touch
-/// updates in between).
+/// the measurement's time, and how the update moved the state error: e⁺ = A e (A = I − K H). `transfer` carries a
+/// state error from the previous camera update's time to this one (propagation and touch updates in between).
+/// The `_full` matrices act on the whole filter state (a pose error the update puts into ε_c, ε_μ comes back in the
+/// next predictions); H, A and transfer are their pose blocks, for a monitor of the pose alone.
 struct CameraInnovation {
+  using FullH = Eigen::Matrix<double, 3, kPoseFilterStateSize>;
+  using FullMatrix = Eigen::Matrix<double, kPoseFilterStateSize, kPoseFilterStateSize>;
   bool valid = false;        ///< false: the frame was not compared (not finite, too old, or the first)
   bool applied = false;      ///< false: gated out (an outlier, or the start of a jump)
   bool reseeded = false;     ///< the filter re-seeded on this frame (consecutive gated frames agreed: a jump)
@@ -78,18 +91,25 @@ struct CameraInnovation {
   Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d H = Eigen::Matrix3d::Identity();         ///< ∂z/∂pose
   Eigen::Matrix3d A = Eigen::Matrix3d::Identity();         ///< I − K H on the pose block (I when not applied)
-  Eigen::Matrix3d transfer = Eigen::Matrix3d::Identity();  ///< pose error from the previous frame's stamp to here
+  Eigen::Matrix3d transfer = Eigen::Matrix3d::Identity();  ///< pose block of transfer_full
+  /// whether the three below are set (PoseFilter sets them; a hand-made innovation may give the pose blocks only)
+  bool full_state = false;
+  FullH H_full = FullH::Zero();                            ///< ∂z/∂x over the whole state
+  FullMatrix A_full = FullMatrix::Identity();              ///< I − K H (I when not applied)
+  FullMatrix transfer_full = FullMatrix::Identity();       ///< state error from the previous frame's stamp to here
   double nis = 0.0;                                        ///< νᵀ S⁻¹ ν
 };
 
 /// The object's planar pose X_WO fused from the camera, the finger's touch and the planar sliding model (seed
 /// sec. 4.5.2 predicts with the model between camera frames and believes each frame completely; this is the
 /// Kalman filter the thesis names as its next step). Extended Kalman filter on
-///   x = (x, y, θ  of X_WO;  t_x, t_y, φ  the camera's calibration error;  δ  the touched face's offset),
+///   x = (x, y, θ  of X_WO;  t_x, t_y, φ  the camera's calibration error;  δ  the touched face's offset;
+///        ε_c, ε_μ  the relative errors of the believed c and μ_finger: c = ĉ (1 + ε_c), μ = μ̂ (1 + ε_μ)),
 /// - propagation at the finger's rate: while the finger touches a face and moves into it, X ← X ⊕ V dt with V from
-///   PlanarSlidingModel (PredictionInput), Jacobian by finite differences; process noise from the object's own
-///   sensitivity of V to c and μ_finger (± parameter_uncertainty) plus model_error, correlated over
-///   model_correlation_s; at rest a small random walk;
+///   PlanarSlidingModel (PredictionInput) at the estimated c and μ, Jacobians by finite differences (over the pose)
+///   and secants of ± parameter_uncertainty (over ε); process noise model_error, correlated over
+///   model_correlation_s (and, with estimate_parameters false, the twist's sensitivity to ± parameter_uncertainty);
+///   at rest a small random walk;
 /// - touch (the finger's centre is radius + δ off the real face: h = sd(p_F) − r − δ = 0, σ = touch_std_m);
 /// - camera frames z = (R(φ) p + t, θ + φ) at the frame's stamp, which lies in the past (latency): the filter
 ///   keeps its recent steps, updates the one at the stamp and re-runs the steps since with their stored inputs.
@@ -97,7 +117,7 @@ struct CameraInnovation {
 /// Allocation-free after construction. Frames: W the world (robot) frame, O the object frame. Units SI, radians.
 class PoseFilter {
  public:
-  static constexpr int kStateSize = 7;
+  static constexpr int kStateSize = kPoseFilterStateSize;
   using State = Eigen::Matrix<double, kStateSize, 1>;
   using Covariance = Eigen::Matrix<double, kStateSize, kStateSize>;
 
@@ -116,6 +136,8 @@ class PoseFilter {
   Eigen::Vector2d camera_bias() const { return x_.segment<2>(3); }
   double camera_yaw_bias_rad() const { return x_(5); }
   double face_offset() const { return x_(6); }
+  /// The estimated relative errors (ε_c, ε_μ) of the believed c and μ_finger (zero unless estimate_parameters).
+  Eigen::Vector2d parameter_errors() const { return x_.tail<2>(); }
   /// Counters: frames applied, gated out (outliers and jump starts), re-seeds, frames too old for the history.
   int frames_applied() const { return applied_; }
   int frames_gated() const { return gated_; }
@@ -139,22 +161,21 @@ class PoseFilter {
     FingerInput input;
     State x = State::Zero();
     Covariance P = Covariance::Zero();
-    Eigen::Matrix3d M = Eigen::Matrix3d::Identity();  // pose error transfer of this step (propagation + touch)
+    Covariance M = Covariance::Identity();  // state error transfer of this step (propagation + touch)
   };
   static constexpr int kHistory = 64;  // 0.64 s at 100 Hz: more than any camera latency
 
-  // one step from (x_, P_) at t_ with `in`: propagation and touch update; returns the pose error transfer
-  Eigen::Matrix3d Advance(const FingerInput& in);
+  // one step from (x_, P_) at t_ with `in`: propagation and touch update; returns the state error transfer
+  Covariance Advance(const FingerInput& in);
   // the object twist V_WO_O the model predicts for pose `pose` and `in`; false when the finger does not push
   bool PredictTwist(const mechanics::PlanarSlidingModel& sliding, double mu, const Eigen::Vector3d& pose,
                     const FingerInput& in, Eigen::Vector3d& V) const;
-  void Record(const FingerInput& in, const Eigen::Matrix3d& M);
+  void Record(const FingerInput& in, const Covariance& M);
   // the gap to the face within which a touching finger counts as on it (touch_window_m or 3σ of the predicted gap)
   double TouchWindow(const FingerInput& in) const;
 
   models::BoxModel model_;
   PoseFilterParams params_;
-  mechanics::PlanarSlidingModel sliding_c_;  // the believed model with c larger by parameter_uncertainty
   bool initialized_ = false;
   bool pushing_ = false;
   double t_ = 0.0;
