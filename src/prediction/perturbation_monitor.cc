@@ -173,9 +173,19 @@ std::optional<Alert> PerturbationMonitor::OnCamera(const CameraInnovation& in, d
   f.stamp_s = in.stamp_s;
   f.nu = in.nu;
   f.S_inv = in.S.ldlt().solve(Mat3::Identity());
-  f.H = in.H;
-  f.A = in.A;
-  f.transfer = in.transfer;
+  if (in.full_state) {
+    f.H = in.H_full;
+    f.A = in.A_full;
+    f.transfer = in.transfer_full;
+  } else {
+    // pose blocks only: the other states neither move nor are seen
+    f.H.setZero();
+    f.H.leftCols<3>() = in.H;
+    f.A.setIdentity();
+    f.A.topLeftCorner<3, 3>() = in.A;
+    f.transfer.setIdentity();
+    f.transfer.topLeftCorner<3, 3>() = in.transfer;
+  }
   f.nis = in.nis;
   f.applied = in.applied;
 
@@ -221,8 +231,10 @@ std::optional<Alert> PerturbationMonitor::TestStep(double now_s) {
     Mat3 C = Mat3::Zero();
     double nis_sum = 0.0;
     int used = 0;
-    // the step's signature G_i = H_i Φ_i, Φ carrying a pose error from the onset to frame i
-    Mat3 Phi = Mat3::Identity();
+    // the step's signature G_i = H_i Φ_i, Φ carrying a pose error at the onset to the state error at frame i (the
+    // filter's updates put part of a step into its other states, e.g. the parameter errors, and it comes back)
+    Eigen::Matrix<double, kPoseFilterStateSize, 3> Phi = Eigen::Matrix<double, kPoseFilterStateSize, 3>::Zero();
+    Phi.topRows<3>().setIdentity();
     for (int i = n - 1; i >= 0; --i) {
       const Frame& f = Recent(i);
       if (i < n - 1) Phi = f.transfer * Phi;
@@ -248,9 +260,10 @@ std::optional<Alert> PerturbationMonitor::TestStep(double now_s) {
     a.t_s = now_s;
     a.onset_stamp_s = Recent(n - 1).stamp_s;
     a.kind = AlertKind::kPerturbation;
-    // b̂ is the error at the onset; what remains of it after the newest update is Φ b̂
-    a.jump = Phi * b;
-    a.jump_covariance = Phi * C_ldlt.solve(Mat3::Identity()) * Phi.transpose();
+    // b̂ is the error at the onset; what remains of it in the pose after the newest update is Φ b̂
+    const Mat3 Phi_pose = Phi.topRows<3>();
+    a.jump = Phi_pose * b;
+    a.jump_covariance = Phi_pose * C_ldlt.solve(Mat3::Identity()) * Phi_pose.transpose();
     a.size_m = b.head<2>().norm();
     a.size_rad = std::abs(b(2));
     a.confidence = 1.0 - ChiSquareTail(T, 3.0);

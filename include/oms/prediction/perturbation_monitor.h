@@ -113,9 +113,10 @@ class PerturbationMonitor {
     double stamp_s = 0.0;
     Eigen::Vector3d nu = Eigen::Vector3d::Zero();
     Eigen::Matrix3d S_inv = Eigen::Matrix3d::Identity();
-    Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
-    Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
-    Eigen::Matrix3d transfer = Eigen::Matrix3d::Identity();
+    // over the filter's whole state (CameraInnovation::*_full; pose blocks embedded when only those are given)
+    CameraInnovation::FullH H = CameraInnovation::FullH::Zero();
+    CameraInnovation::FullMatrix A = CameraInnovation::FullMatrix::Identity();
+    CameraInnovation::FullMatrix transfer = CameraInnovation::FullMatrix::Identity();
     double nis = 0.0;
     bool applied = false;
   };
