@@ -32,7 +32,8 @@ inline bool RegisterCommand(CommandFactory factory) {
 
 /// `oms bench monitor` (apps/monitor_command.cc): the perturbation monitor's benchmark as JSON; `object` empty:
 /// every catalog object.
+/// model_error, false_alarm: NaN keeps the filter's / the monitor's default.
 nlohmann::json BenchMonitor(const std::string& object, int trials, long long seed, int threads, double mismatch,
-                            int perturbations);
+                            int perturbations, double model_error, double false_alarm);
 
 }  // namespace oms::cli

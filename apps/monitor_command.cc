@@ -114,8 +114,11 @@ json RunBenchMonitor(const MonitorBenchCli& cli) {
 }  // namespace
 
 nlohmann::json oms::cli::BenchMonitor(const std::string& object, int trials, long long seed, int threads,
-                                      double mismatch, int perturbations) {
+                                      double mismatch, int perturbations, double model_error,
+                                      double false_alarm) {
   MonitorBenchCli cli;
+  cli.model_error = model_error;
+  cli.false_alarm = false_alarm;
   cli.object = object;
   cli.trials = trials;
   cli.seed = seed;

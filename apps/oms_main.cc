@@ -896,6 +896,11 @@ int main(int argc, char** argv) {
   bench->add_option("--truth-seed", bench_belief.truth_seed, "control: the simulated object is the catalog's drawn ±30 % with a hidden centre-of-pressure offset, seeded (as `oms explore --seed`)")
       ->check(CLI::NonNegativeNumber);
   bench->add_option("--db", bench_belief.db, "control: believe the robot's own measurements stored in this knowledge base over the catalog");
+  double bench_model_error = std::nan(""), bench_false_alarm = std::nan("");
+  bench->add_option("--model-error", bench_model_error,
+                    "monitor: the monitor's filter's relative model error of the predicted motion (default: the filter's)");
+  bench->add_option("--false-alarm", bench_false_alarm,
+                    "monitor: false perturbation alerts per camera frame the thresholds allow (default: the monitor's)");
   std::string bench_plot;
   bench->add_option("--plot", bench_plot, "fusion: write trial 0's position error over time as an SVG plot to this file");
   bench->add_flag("--json", as_json, "print one JSON object");
@@ -958,7 +963,8 @@ int main(int argc, char** argv) {
       const bool object_given = bench->get_option("--object")->count() > 0;
       out = bench_what == "monitor"
                 ? oms::cli::BenchMonitor(object_given ? bench_object : "", bench_trials,
-                                         bench_seed >= 0 ? bench_seed : 1, bench_threads, bench_mismatch, 3)
+                                         bench_seed >= 0 ? bench_seed : 1, bench_threads, bench_mismatch, 3,
+                                         bench_model_error, bench_false_alarm)
           : bench_what == "fusion" ? BenchFusion(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                  bench_threads, bench_plot)
           : bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
