@@ -231,6 +231,42 @@ void PushTask::Finish(const std::string& reason, double t_s) {
   retreat_dir_W_ = dir.norm() > 0.0 ? Eigen::Vector2d(dir.normalized()) : Eigen::Vector2d::Zero();
 }
 
+bool PushTask::TransitIsClear(const geometry::Pose2& X, const Eigen::Vector2d& from_W,
+                              const Eigen::Vector2d& to_W) const {
+  // the finger's centre along the straight line, every 5 mm: it must keep half the standoff off the believed outline
+  const double min_gap = params_.finger_radius_m + 0.5 * params_.standoff_m;
+  const double length = (to_W - from_W).norm();
+  const int n = std::clamp(static_cast<int>(std::ceil(length / 0.005)), 1, 400);
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector2d p_O = X.TransformToChild(from_W + (to_W - from_W) * (static_cast<double>(i) / n));
+    const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_O);
+    if (bp.inside || bp.distance < min_gap) return false;
+  }
+  return true;
+}
+
+Eigen::Vector2d PushTask::DetourVelocity(const geometry::Pose2& X, const Eigen::Vector2d& p_WF,
+                                         const Eigen::Vector2d& target_W) {
+  // around the believed outline at the pre-contact point's distance: along the outline (the shorter way round,
+  // chosen once per transit), with a radial term that holds the distance; a finger inside it (a bump) moves out
+  const Eigen::Vector2d p_OF = X.TransformToChild(p_WF);
+  const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OF);
+  Eigen::Vector2d n_O = bp.inside || bp.distance < 1e-9 ? bp.normal : Eigen::Vector2d((p_OF - bp.point).normalized());
+  const double gap = bp.inside ? -bp.distance : bp.distance;
+  const double wanted = params_.finger_radius_m + params_.standoff_m;
+  if (detour_sign_ == 0) {
+    const Eigen::Vector2d to_target_O = X.TransformToChild(target_W);
+    const double turn = geometry::WrapAngle(std::atan2(to_target_O.y(), to_target_O.x()) -
+                                            std::atan2(p_OF.y(), p_OF.x()));
+    detour_sign_ = turn >= 0.0 ? 1 : -1;
+  }
+  const Eigen::Vector2d tangent_O = static_cast<double>(detour_sign_) * Eigen::Vector2d(-n_O.y(), n_O.x());
+  const Eigen::Vector2d v_O = gap < params_.finger_radius_m
+                                  ? n_O
+                                  : Eigen::Vector2d(tangent_O + 2.0 * (wanted - gap) / wanted * n_O);
+  return X.RotateToParent(v_O.normalized());
+}
+
 Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReading>& force,
                                  const std::optional<sim::FingerReading>& finger,
                                  const std::optional<sim::CameraReading>& camera) {
@@ -299,6 +335,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         }
         phase_ = TaskPhase::kToPreContact;
         phase_start_s_ = t_s;
+        detour_sign_ = 0;
       }
       break;
     case TaskPhase::kToPreContact: {
@@ -311,7 +348,11 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         break;
       }
       const double speed = std::min(params_.travel_speed_mps, 4.0 * dist);
-      command_.head<2>() = to_go / dist * speed;
+      if (TransitIsClear(X, p_WF_.head<2>(), target)) {
+        command_.head<2>() = to_go / dist * speed;
+        break;
+      }
+      command_.head<2>() = DetourVelocity(X, p_WF_.head<2>(), target) * params_.travel_speed_mps;
       break;
     }
     case TaskPhase::kApproach: {
@@ -391,6 +432,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
       if ((p_WF_.head<2>() - back_off_from_W_).norm() >= params_.standoff_m || t_s - phase_start_s_ > 3.0) {
         phase_ = TaskPhase::kToPreContact;
         phase_start_s_ = t_s;
+        detour_sign_ = 0;
         break;
       }
       command_.head<2>() = back_off_dir_W_ * params_.approach_speed_mps * 2.0;

@@ -178,6 +178,11 @@ class PushTask {
 
  private:
   void Finish(const std::string& reason, double t_s);
+  // whether the finger centre can go straight from `from_W` to `to_W` keeping half the standoff off the believed
+  // outline at X (the way to the pre-contact point may cross the object)
+  bool TransitIsClear(const geometry::Pose2& X, const Eigen::Vector2d& from_W, const Eigen::Vector2d& to_W) const;
+  // unit velocity [W] around the believed outline toward `target_W` at the pre-contact point's distance
+  Eigen::Vector2d DetourVelocity(const geometry::Pose2& X, const Eigen::Vector2d& p_WF, const Eigen::Vector2d& target_W);
 
   models::BoxModel model_;
   geometry::Pose2 X_WG_;
@@ -223,6 +228,7 @@ class PushTask {
   int replacements_ = 0;
   int tracker_resets_seen_ = 0;
   Eigen::Vector2d back_off_from_W_ = Eigen::Vector2d::Zero(), back_off_dir_W_ = Eigen::Vector2d::Zero();
+  int detour_sign_ = 0;  // to the pre-contact point around the object: +1 counter-clockwise, −1 clockwise, 0 not yet
   void Replace(int edge, double t_s);
   void Plan(double t_s, bool keep_unless_no_longer = false);
   static constexpr double kReplanSlack_m = 0.01;

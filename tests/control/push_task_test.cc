@@ -1,0 +1,65 @@
+#include "oms/control/push_task.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "oms/models/object_catalog.h"
+
+namespace oms::control {
+namespace {
+
+// The finger starts on the side of the object opposite the pre-contact point: the straight way there crosses the
+// object. Kinematic check (the finger follows its command exactly, a still object seen by a perfect camera): the
+// finger goes round the believed outline, never closer than its radius, and reaches the pre-contact point.
+TEST(PushTask, GoesAroundTheObjectToAPreContactPointOnTheFarSide) {
+  const models::BoxModel model(models::ResolveObject("ice-tea"));
+  const geometry::Pose2 X_WO(0.8, 0.0, 0.3);
+  // pushing toward −x of W: the pushing point lies on the face that looks to +x
+  const geometry::Pose2 X_WG(0.5, 0.0, 0.3);
+  PushTaskParams params;
+  PushTask task(model, X_WG, params);
+  Eigen::Vector2d p_WF = X_WO * Eigen::Vector2d(-0.12, 0.0);  // behind the face that looks to −x
+  const double dt = 0.01;
+  double min_gap_m = 1.0;
+  bool reached_approach = false;
+  double path_m = 0.0;
+  for (int k = 0; k < 3000 && !reached_approach; ++k) {  // 30 s
+    const double t = k * dt;
+    sim::FingerReading finger;
+    finger.stamp_s = t;
+    finger.p_WF = Eigen::Vector3d(p_WF.x(), p_WF.y(), 0.02);
+    sim::ForceReading force;
+    force.stamp_s = t;
+    std::optional<sim::CameraReading> camera;
+    if (k % 7 == 0) {
+      camera = sim::CameraReading{t, t, static_cast<std::uint64_t>(k / 7), X_WO};
+    }
+    const Eigen::Vector3d command = task.Update(t, force, finger, camera);
+    if (task.phase() == TaskPhase::kApproach) {
+      reached_approach = true;
+      break;
+    }
+    p_WF += command.head<2>() * dt;
+    path_m += command.head<2>().norm() * dt;
+    const geometry::BoundaryPoint bp = model.support_O().NearestBoundaryPoint(X_WO.TransformToChild(p_WF));
+    min_gap_m = std::min(min_gap_m, bp.inside ? -bp.distance : bp.distance);
+  }
+  ASSERT_TRUE(reached_approach);
+  // it never touched the object (the finger radius is 10 mm)
+  EXPECT_GT(min_gap_m, params.finger_radius_m + 0.5 * params.standoff_m - 1e-3);
+  // and arrived at the pre-contact point, on the face that looks to +x
+  ASSERT_TRUE(task.pushing_point().has_value());
+  const PushingPoint& pp = *task.pushing_point();
+  const Eigen::Vector2d target = X_WO * (pp.p_OC - pp.n_in_O * (params.finger_radius_m + params.standoff_m));
+  EXPECT_LT((p_WF - target).norm(), 2e-3);
+  EXPECT_GT(X_WO.RotateToParent(-pp.n_in_O).x(), 0.5);
+  // round the object, not through it: longer than the straight line, shorter than twice round the outline
+  const double straight = (target - X_WO * Eigen::Vector2d(-0.12, 0.0)).norm();
+  EXPECT_GT(path_m, straight + 0.01);
+  EXPECT_LT(path_m, 2.0 * straight + 0.3);
+}
+
+}  // namespace
+}  // namespace oms::control
