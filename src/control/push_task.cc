@@ -418,6 +418,17 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         Finish(ToString(last_.status), t_s);
         break;
       }
+      // the object is leaving: lost control (a box turned past what the law can bring back) — stop rather than push
+      // it across the table
+      {
+        const double d = last_.position_error_m;
+        min_goal_distance_m_ = std::min(min_goal_distance_m_, d);
+        const double still_planned = plan_.valid ? plan_.path.length_m() - path_s_ : 0.0;
+        if (d > min_goal_distance_m_ + params_.leaving_margin_m && d > still_planned + params_.leaving_margin_m) {
+          Finish("leaving", t_s);
+          break;
+        }
+      }
       if (last_.status == PushStatus::kNoContact) {
         // the estimate lost the finger: press on along the face normal at the slowest speed until the touch is
         // confirmed or lost

@@ -63,3 +63,58 @@ TEST(PushTask, GoesAroundTheObjectToAPreContactPointOnTheFarSide) {
 
 }  // namespace
 }  // namespace oms::control
+
+namespace oms::control {
+namespace {
+
+// A push that has lost the object: once the finger touches, the object (seen by a perfect camera, the finger riding
+// on its face) slides away from the goal whatever the law commands. The task stops with "leaving" when the object is
+// leaving_margin_m farther than its closest approach — not before, and not pushing it on across the table.
+TEST(PushTask, StopsWhenTheObjectIsLeavingTheGoal) {
+  const models::BoxModel model(models::ResolveObject("ice-tea"));
+  geometry::Pose2 X_WO(0.8, 0.0, 0.0);
+  const geometry::Pose2 X_WG(0.6, 0.0, 0.0);  // 0.2 m to −x
+  PushTaskParams params;
+  // the camera-only estimate believes every frame: the scripted motion, which no push could cause, is not gated
+  params.estimator = PoseEstimator::kCamera;
+  PushTask task(model, X_WG, params);
+  const double dt = 0.01, half = 0.5 * model.params().dimensions_m.x();
+  Eigen::Vector2d p_WF = X_WO * Eigen::Vector2d(0.12, 0.0);  // behind the +x face, as the scenario places it
+  double closest_m = 1.0, distance_m = 1.0;
+  bool touching = false;
+  int k = 0;
+  for (; k < 6000 && !task.done(); ++k) {  // 60 s
+    const double t = k * dt;
+    if (touching && task.phase() == TaskPhase::kPush) {
+      // the object slides away from the goal at 5 cm/s and the finger stays on its +x face
+      X_WO = geometry::Pose2(X_WO.x() + 0.05 * dt, X_WO.y(), X_WO.theta());
+      p_WF = X_WO * Eigen::Vector2d(half + params.finger_radius_m, 0.0);
+    }
+    sim::FingerReading finger;
+    finger.stamp_s = t;
+    finger.p_WF = Eigen::Vector3d(p_WF.x(), p_WF.y(), 0.02);
+    sim::ForceReading force;
+    force.stamp_s = t;
+    const geometry::BoundaryPoint bp = model.support_O().NearestBoundaryPoint(X_WO.TransformToChild(p_WF));
+    touching = !bp.inside && bp.distance <= params.finger_radius_m + 1e-4;
+    if (touching) force.f_W = Eigen::Vector3d(-1.0, 0.0, 0.0);
+    std::optional<sim::CameraReading> camera;
+    if (k % 7 == 0) camera = sim::CameraReading{t, t, static_cast<std::uint64_t>(k / 7), X_WO};
+    const Eigen::Vector3d command = task.Update(t, force, finger, camera);
+    if (task.phase() == TaskPhase::kPush) {
+      distance_m = (X_WO.translation() - X_WG.translation()).norm();
+      closest_m = std::min(closest_m, distance_m);
+    } else if (!touching) {
+      p_WF += command.head<2>() * dt;
+    }
+  }
+  EXPECT_EQ(task.end_reason(), "leaving");
+  // it stopped once the object was the margin farther than its closest approach (the plan's remaining length is
+  // shorter than that), within 0.2 s of motion at 5 cm/s
+  EXPECT_GT(distance_m - closest_m, params.leaving_margin_m - 0.002);
+  EXPECT_LT(distance_m - closest_m, params.leaving_margin_m + 0.01);
+  EXPECT_LT(k * dt, 20.0);
+}
+
+}  // namespace
+}  // namespace oms::control

@@ -113,6 +113,9 @@ struct PushTaskParams {
   double lost_contact_s = 0.3;        ///< no touch this long while pushing: approach again
   double retreat_m = 0.02;            ///< back off this far after stopping [m]
   double time_limit_s = 60.0;
+  /// stop ("leaving") when the object is this much farther from the goal than it has been during the push, and
+  /// farther than the planned path still to go by as much (a planned loop may lead away) [m]
+  double leaving_margin_m = 0.15;
   int max_reapproaches = 3;
   /// re-place the finger when the push line through O leans more than this share of atan μ_eff from the normal
   double replace_push_angle_share = 0.85;
@@ -148,7 +151,8 @@ class PushTask {
   TaskPhase phase() const { return phase_; }
   bool done() const { return phase_ == TaskPhase::kDone; }
   /// Why the push ended: "reached", "passed" (the goal line was crossed outside tolerance), "time_limit",
-  /// "lost_contact"; empty while running.
+  /// "lost_contact", "leaving" (the object moved PushTaskParams::leaving_margin_m farther from the goal than its
+  /// closest approach, and than the plan still to go); empty while running.
   const std::string& end_reason() const { return end_reason_; }
   const PoseTracker& tracker() const { return tracker_; }
   const prediction::PoseFilter& filter() const { return filter_; }
@@ -228,7 +232,8 @@ class PushTask {
   int replacements_ = 0;
   int tracker_resets_seen_ = 0;
   Eigen::Vector2d back_off_from_W_ = Eigen::Vector2d::Zero(), back_off_dir_W_ = Eigen::Vector2d::Zero();
-  int detour_sign_ = 0;  // to the pre-contact point around the object: +1 counter-clockwise, −1 clockwise, 0 not yet
+  int detour_sign_ = 0;
+  double min_goal_distance_m_ = 1e9;  // the estimate's closest approach to the goal during the push [m]  // to the pre-contact point around the object: +1 counter-clockwise, −1 clockwise, 0 not yet
   void Replace(int edge, double t_s);
   void Plan(double t_s, bool keep_unless_no_longer = false);
   static constexpr double kReplanSlack_m = 0.01;
