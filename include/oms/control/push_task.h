@@ -232,8 +232,8 @@ class PushTask {
   int replacements_ = 0;
   int tracker_resets_seen_ = 0;
   Eigen::Vector2d back_off_from_W_ = Eigen::Vector2d::Zero(), back_off_dir_W_ = Eigen::Vector2d::Zero();
-  int detour_sign_ = 0;
-  double min_goal_distance_m_ = 1e9;  // the estimate's closest approach to the goal during the push [m]  // to the pre-contact point around the object: +1 counter-clockwise, −1 clockwise, 0 not yet
+  int detour_sign_ = 0;  // to the pre-contact point around the object: +1 counter-clockwise, −1 clockwise, 0 not yet
+  double min_goal_distance_m_ = 1e9;  // the estimate's closest approach to the goal during the push [m]
   void Replace(int edge, double t_s);
   void Plan(double t_s, bool keep_unless_no_longer = false);
   static constexpr double kReplanSlack_m = 0.01;
