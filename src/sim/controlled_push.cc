@@ -319,6 +319,12 @@ ControlledPushRequest Nominal(const ControlledPushRequest& q) {
 control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, ControlledPushResult& best, int& tried) {
   control::PushTaskParams chosen = nominal.task;
   double best_score = std::numeric_limits<double>::infinity();
+  struct Passing {
+    double score;
+    control::PushTaskParams task;
+    ControlledPushResult result;
+  };
+  std::vector<Passing> passing;  // the candidates whose own-model runs succeed
   for (const control::PushTaskParams& t : Candidates(nominal)) {
     ControlledPushRequest c = nominal;
     c.task = t;
@@ -334,10 +340,36 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
       noisy.seed = c.seed ^ 0x706c616eULL;  // "plan"
       score = std::max(score, Score(nominal, Run(noisy, nullptr)));
     }
+    if (score < 1.0) passing.push_back({score, t, r});
     if (score < best_score) {
       best_score = score;
       best = r;
       chosen = t;
+    }
+  }
+  // Of the best passing candidates, push the one that ends best on the exact limit surface of the believed object:
+  // on the ice tea box 88 % → 96 % of exact ±20 % goals (docs/control.md, "Session 8"). The own-model runs often end
+  // within a millimetre for several candidates; some of them use the whole cone in a last big turn, which the real
+  // surface (7 % less turn at the cone's edge on the cereal box's short face, 3.5× more at the long face's centre)
+  // does not give.
+  if (nominal.plan_exact_checks > 0 && passing.size() > 1) {
+    std::stable_sort(passing.begin(), passing.end(),
+                     [](const Passing& a, const Passing& b) { return a.score < b.score; });
+    double best_exact = std::numeric_limits<double>::infinity();
+    const int n = std::min(nominal.plan_exact_checks, static_cast<int>(passing.size()));
+    for (int i = 0; i < n; ++i) {
+      ControlledPushRequest c = nominal;
+      c.task = passing[i].task;
+      c.world = TruthKind::kExact;
+      c.true_cop_offset_m.setZero();  // the believed object: uniform pressure (the hidden offset is the truth's)
+      c.sensor_noise = false;
+      const double score = Score(nominal, Run(c, nullptr)) + 1e-3 * i;  // ties: the own model's order
+      ++tried;
+      if (score < best_exact) {
+        best_exact = score;
+        chosen = passing[i].task;
+        best = passing[i].result;
+      }
     }
   }
   return chosen;
@@ -366,6 +398,7 @@ Feasibility CheckFeasibility(const ControlledPushRequest& q) {
   for (double extra = 0.05; extra <= 0.5 + 1e-9; extra += 0.05) {
     ControlledPushRequest farther = nominal;
     farther.start = q.start.Translated(away * extra);
+    farther.plan_exact_checks = 0;  // only whether some candidate passes matters here
     ControlledPushResult rf;
     int tried = 0;
     BestCandidate(farther, rf, tried);

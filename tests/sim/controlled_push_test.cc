@@ -70,6 +70,31 @@ TEST(ControlledPush, ReachesTheThesisGoalInTheExactWorldWithNoise) {
   EXPECT_LT(r.final_error_rad, 2.0 * kDeg);
 }
 
+// The own model alone picks a push that ends within a millimetre there but turns the cereal box 75 degrees in its
+// last 6 cm at the edge of the cone; on the exact limit surface that turn lags (7 % less turn at the cone's edge)
+// and the box passes the goal 15 mm and 10 degrees off. Re-running the best passing candidates on the exact surface
+// of the believed object chooses one that reaches the goal (bench trial 0 of `oms bench control --object cereal
+// --mismatch 0`).
+TEST(ControlledPush, ChoosesAmongPassingCandidatesOnTheExactSurfaceOfTheBelievedObject) {
+  ControlledPushRequest q = Request("cereal", Pose2(0.6567743493394909, -0.19899642467107173, -45.35236752529966 * kDeg),
+                                    Pose2(0.918095658554179, -0.22499789413668103, -37.91974741608639 * kDeg),
+                                    TruthKind::kExact);
+  q.seed = 1000003;
+  q.plan_exact_checks = 0;
+  const ControlledPushResult own = RunControlledPush(q);
+  EXPECT_FALSE(own.declined);
+  EXPECT_FALSE(own.reached);
+  EXPECT_GT(own.final_error_m, 0.01);
+  EXPECT_LT(own.feasibility.predicted_error_m, 0.002);
+  q.plan_exact_checks = 3;
+  const ControlledPushResult checked = RunControlledPush(q);
+  EXPECT_TRUE(checked.reached) << checked.end_reason << " " << checked.final_error_m << " m "
+                               << checked.final_error_rad / kDeg << " deg";
+  EXPECT_LT(checked.final_error_m, 0.005);
+  EXPECT_LT(checked.final_error_rad, 2.0 * kDeg);
+  EXPECT_EQ(checked.feasibility.candidates_tried, own.feasibility.candidates_tried + 3);
+}
+
 // the observer watches the real push only: never the planner's own-model runs (their world is the ellipsoid, their
 // clock starts again at 0), and it sees every step of the real one, in order
 TEST(ControlledPush, TheObserverSeesOnlyTheRealPush) {

@@ -48,6 +48,12 @@ struct ControlledPushRequest {
   std::vector<Perturbation> perturbations;
   /// the planner's own-model runs must end within this share of the success bounds (the real world does worse)
   double plan_margin = 1.0;
+  /// The planner re-runs this many of its best passing candidates (ideal sensors) on the exact limit surface of the
+  /// believed object — its support's Coulomb friction integrated point by point, uniform pressure, the believed
+  /// parameters — instead of the ellipsoid the law is derived on, and pushes the one that ends best there. The
+  /// own model alone still decides whether a goal is declined. 0: the own model alone chooses (docs/control.md,
+  /// "Session 8").
+  int plan_exact_checks = 3;
   double success_position_m = 0.005;  ///< success: final error within these, one face, within the time limit
   double success_yaw_rad = 2.0 * 0.017453292519943295;
   /// Push through the arm (robot::ArmFinger): the fingertip velocity the task commands is executed by the KUKA
