@@ -528,8 +528,9 @@ Instance ResolveInstance(const std::string& object, const BeliefOptions& b) {
 json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
                     bool arm, bool impedance, const std::string& estimator, const BeliefOptions& belief,
-                    const std::string& html) {
+                    const std::string& html, int plan_exact_checks) {
   oms::sim::ControlledPushRequest q;
+  q.plan_exact_checks = plan_exact_checks;
   q.task.estimator = oms::control::ParsePoseEstimator(estimator);
   const Instance inst = ResolveInstance(object, belief);
   q.truth = inst.truth;
@@ -565,6 +566,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   }
   j["alerts"] = alerts;
   j["mismatch"] = mismatch;
+  j["plan_exact_checks"] = q.plan_exact_checks;
   j["estimator"] = oms::control::ToString(q.task.estimator);
   j["log"] = log_path.empty() ? json(nullptr) : json(log_path);
   j["truth_seed"] = belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr);
@@ -615,7 +617,7 @@ double Percentile(std::vector<double> v, double p) {
 
 json BenchControl(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
                   int threads, bool list_trials, int pokes, bool arm, bool impedance, const std::string& estimator,
-                  const BeliefOptions& belief) {
+                  const BeliefOptions& belief, int plan_exact_checks) {
   if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
   const Instance inst = ResolveInstance(object, belief);
   const BoxParams& p = inst.truth;
@@ -629,6 +631,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().arm = arm || impedance;
     reqs.back().arm_options.joint_impedance = impedance;
     reqs.back().task.estimator = oms::control::ParsePoseEstimator(estimator);
+    reqs.back().plan_exact_checks = plan_exact_checks;
   }
   std::vector<oms::sim::ControlledPushResult> res(reqs.size());
   std::vector<std::string> errors(reqs.size());
@@ -693,7 +696,8 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"duration_s", {{"median", Percentile(dur, 0.5)}}},
             {"threads", n_threads},
             {"truth_seed", belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr)},
-            {"believed_sources", inst.sources}};
+            {"believed_sources", inst.sources},
+            {"plan_exact_checks", plan_exact_checks}};
   if (list_trials) j["trial_results"] = list;
   return j;
 }
@@ -841,6 +845,11 @@ int main(int argc, char** argv) {
   std::string push_html;
   push->add_option("--html", push_html, "with --from/--to: write a self-contained HTML replay of the run (docs/viewer.md)");
   push->add_flag("--force", push_force, "push even if the feasibility check declines the goal");
+  int push_exact_checks = 3;
+  push->add_option("--plan-exact-checks", push_exact_checks,
+                   "with --from/--to: re-run this many of the planner's best passing pushes on the exact limit surface "
+                   "of the believed object and push the best there (default 3; 0: the own model alone)")
+      ->check(CLI::Range(0, 100));
   bool push_arm = false;
   push->add_flag("--arm", push_arm, "with --from/--to: push through the simulated arm (VFclik IK, force from joint torques)");
   bool push_impedance = false;
@@ -883,6 +892,11 @@ int main(int argc, char** argv) {
   bench->add_option("--mismatch", bench_mismatch, "control: believed-parameter mismatch ±F (default 0.2)")
       ->check(CLI::Range(0.0, 0.99));
   bench->add_option("--threads", bench_threads, "control: worker threads (default: all cores)");
+  int bench_exact_checks = 3;
+  bench->add_option("--plan-exact-checks", bench_exact_checks,
+                    "control: re-run this many of the planner's best passing pushes on the exact limit surface of the "
+                    "believed object and push the best there (default 3; 0: the own model alone)")
+      ->check(CLI::Range(0, 100));
   bench->add_flag("--list", bench_list, "control: include every trial's result");
   bench->add_option("--pokes", bench_pokes, "control: strong pokes (10 mm, 10 deg) per trial, 3 s apart from 6 s (default 0)");
   bool bench_arm = false;
@@ -969,7 +983,7 @@ int main(int argc, char** argv) {
                                                  bench_threads, bench_plot)
           : bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                    bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
-                                                   bench_estimator, bench_belief)
+                                                   bench_estimator, bench_belief, bench_exact_checks)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -993,7 +1007,7 @@ int main(int argc, char** argv) {
       } else if (*push && (!push_from.empty() || !push_to.empty())) {
         if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
-                             push_arm, push_impedance, push_estimator, push_belief, push_html);
+                             push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

@@ -199,9 +199,13 @@ TEST(Cli, BenchControlReportsRates) {
   EXPECT_LE(s + d, 1.0 + 1e-12);
   EXPECT_TRUE(j["final_error_mm"].contains("median"));
   EXPECT_TRUE(j["final_error_deg"].contains("p95"));
+  EXPECT_EQ(j["plan_exact_checks"].get<int>(), 3);  // the default
   // seeded: the same figures again
   EXPECT_EQ(Json("bench control --object coffee --trials 4 --world ellipsoid --mismatch 0 --seed 3 --json")["final_error_mm"],
             j["final_error_mm"]);
+  EXPECT_EQ(Json("bench control --object coffee --trials 1 --world ellipsoid --mismatch 0 --seed 3 --plan-exact-checks 0 "
+                 "--json")["plan_exact_checks"].get<int>(),
+            0);
 }
 
 // sec. 5.1 executed in MuJoCo: the planned height, and what the box did
@@ -268,6 +272,8 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --mismatch 2 --json", 2, "--mismatch"},
       {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --world bullet --json", 2, "bullet"},
       {"bench control --object ice-tea --trials 0 --json", 1, "--trials"},
+      {"bench control --object ice-tea --trials 2 --plan-exact-checks -1 --json", 2, "--plan-exact-checks"},
+      {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --plan-exact-checks abc --json", 2, "--plan-exact-checks"},
       {"slide ice-tea --distance -1 --json", 1, "distance"},
       {"slide ice-tea --json", 2, "--distance"},
       {"topple ice-tea --world exact --json", 1, "needs the 'mujoco' world"},
