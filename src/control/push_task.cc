@@ -177,7 +177,18 @@ PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG
 
 int PushTask::faces_touched() const { return std::popcount(faces_mask_); }
 
-void PushTask::Replace(int edge, double t_s) {
+void PushTask::Replace(int edge, double t_s, bool disturbed) {
+  // after a disturbance: how to push on this face from the new pose, if a planner was given
+  if (disturbed && params_.choose_on_face) {
+    if (const std::optional<FaceChoice> choice = params_.choose_on_face(estimate(), edge)) {
+      params_.face_edge = edge;
+      params_.push_angle_rad = choice->push_angle_rad;
+      params_.controller.homing_gain = choice->homing_gain;
+      params_.controller.guidance = choice->guidance;
+      controller_ = PushController(model_, params_.controller);
+      ++face_choices_;
+    }
+  }
   // a new point on the same face (one face per push), with the planned lean of the push line
   if (params_.controller.guidance == Guidance::kPlannedPath) {
     point_ = controller_.ChoosePushingPoint(estimate(), X_WG_, params_.finger_radius_m, nullptr, edge);
@@ -389,7 +400,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
       if (EstimatorResets() != tracker_resets_seen_ && replacements_ < params_.max_replacements) {
         tracker_resets_seen_ = EstimatorResets();
         ++replacements_;
-        Replace(point_->edge, t_s);
+        Replace(point_->edge, t_s, /*disturbed=*/true);
         break;
       }
       if (plan_.valid && t_s - plan_time_s_ >= params_.replan_period_s &&

@@ -81,6 +81,11 @@ bool Success(const ControlledPushRequest& q, const ControlledPushResult& r) {
          r.end_reason != "time_limit" && r.end_reason != "lost_contact";
 }
 
+// how to push on face `edge` from the estimate X_WO to the goal X_WG (both in the believed object's frame): the
+// planner's search on that face, on its own model (defined with the planner below)
+std::optional<control::FaceChoice> ChooseOnFace(const ControlledPushRequest& q, const geometry::Pose2& X_WO,
+                                                const geometry::Pose2& X_WG, int edge);
+
 // the task in the world of scenario `s` (q gives the goal, the belief and the success bounds; its own scenario
 // fields are not used)
 ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushRequest& q, JsonlLog* log) {
@@ -102,6 +107,11 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   const Eigen::Vector2d d_OtOb = (q.believed.com_offset_m - s.object.com_offset_m).head<2>();
   const geometry::Pose2 X_OtOb(d_OtOb.x(), d_OtOb.y(), 0.0);
   const bool reexpress = !d_OtOb.isZero();
+  if (q.replan_after_disturbance && q.check_feasibility && q.plan_candidates) {
+    task_params.choose_on_face = [q, X_WG = q.goal * X_OtOb](const geometry::Pose2& X_WO, int edge) {
+      return ChooseOnFace(q, X_WO, X_WG, edge);
+    };
+  }
   control::PushTask task(believed, q.goal * X_OtOb, task_params);
   // the log's header names the goal (a replay draws it)
   Scenario logged = s;
@@ -167,6 +177,7 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   // let the truth come to rest with the finger still (MuJoCo: inertia) before reading the final pose
   for (int i = 0; i < 200 && !world.done(); ++i) step_world(Eigen::Vector3d::Zero());
   out.end_reason = task.done() ? task.end_reason() : "time_limit";
+  out.face_choices = task.face_choices();
   out.final_pose = world.truth().X_WO;
   out.final_error_m = (out.final_pose.translation() - q.goal.translation()).norm();
   out.final_error_rad = std::abs(geometry::WrapAngle(out.final_pose.theta() - q.goal.theta()));
@@ -251,8 +262,30 @@ Scenario MakeControlledScenario(const ControlledPushRequest& q) {
 namespace {
 
 // the candidates the planner tries: the request's own task first, then faces × push angles × homing gains
-std::vector<control::PushTaskParams> Candidates(const ControlledPushRequest& q) {
-  std::vector<control::PushTaskParams> out{q.task};
+std::vector<control::PushTaskParams> Candidates(const ControlledPushRequest& q, int only_edge = -1) {
+  std::vector<control::PushTaskParams> out;
+  if (only_edge >= 0) {
+    // one face (a re-placement after a disturbance): its push lines × homing gains, and the planned path
+    const control::PushController controller(models::BoxModel(q.believed), q.task.controller);
+    const double beta = 2.0 * controller.MaxPushAngle();
+    for (double share : {0.0, -0.5, 0.5}) {
+      for (double k : {2.0, 2.5, 3.0}) {
+        control::PushTaskParams t = q.task;
+        t.face_edge = only_edge;
+        t.push_angle_rad = share * beta;
+        t.controller.homing_gain = k;
+        t.controller.guidance = control::Guidance::kAuxiliaryDirection;
+        out.push_back(t);
+      }
+    }
+    control::PushTaskParams t = q.task;
+    t.face_edge = only_edge;
+    t.push_angle_rad = 0.0;
+    t.controller.guidance = control::Guidance::kPlannedPath;
+    out.push_back(t);
+    return out;
+  }
+  out.push_back(q.task);
   if (!q.plan_candidates) return out;
   {
     // the other guidance on the request's own choice of face and contact (the planned path does better on some
@@ -309,6 +342,7 @@ ControlledPushRequest Nominal(const ControlledPushRequest& q) {
   nominal.perturbations.clear();
   nominal.arm = false;  // the planner's own model has a free finger
   nominal.observer = nullptr;  // observers watch the real push only (its contract), not the planner's runs
+  nominal.replan_after_disturbance = false;  // the planner's runs have no pokes to re-plan after
   // the own-model run must do clearly better than the success bounds to leave room for the real world
   nominal.success_position_m = q.plan_margin * q.success_position_m;
   nominal.success_yaw_rad = q.plan_margin * q.success_yaw_rad;
@@ -316,7 +350,8 @@ ControlledPushRequest Nominal(const ControlledPushRequest& q) {
 }
 
 // the best candidate for this start; its nominal result in `best`
-control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, ControlledPushResult& best, int& tried) {
+control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, ControlledPushResult& best, int& tried,
+                                      int only_edge = -1) {
   control::PushTaskParams chosen = nominal.task;
   double best_score = std::numeric_limits<double>::infinity();
   struct Passing {
@@ -325,7 +360,7 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
     ControlledPushResult result;
   };
   std::vector<Passing> passing;  // the candidates whose own-model runs succeed
-  for (const control::PushTaskParams& t : Candidates(nominal)) {
+  for (const control::PushTaskParams& t : Candidates(nominal, only_edge)) {
     ControlledPushRequest c = nominal;
     c.task = t;
     c.sensor_noise = false;
@@ -373,6 +408,17 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
     }
   }
   return chosen;
+}
+
+std::optional<control::FaceChoice> ChooseOnFace(const ControlledPushRequest& q, const geometry::Pose2& X_WO,
+                                                const geometry::Pose2& X_WG, int edge) {
+  ControlledPushRequest nominal = Nominal(q);
+  nominal.start = X_WO;
+  nominal.goal = X_WG;
+  ControlledPushResult r;
+  int tried = 0;
+  const control::PushTaskParams t = BestCandidate(nominal, r, tried, edge);
+  return control::FaceChoice{t.push_angle_rad, t.controller.homing_gain, t.controller.guidance};
 }
 
 }  // namespace

@@ -95,6 +95,43 @@ TEST(ControlledPush, ChoosesAmongPassingCandidatesOnTheExactSurfaceOfTheBelieved
   EXPECT_EQ(checked.feasibility.candidates_tried, own.feasibility.candidates_tried + 3);
 }
 
+// Two strong pokes (10 mm, 10 degrees) mid-push (bench trial 10 of `oms bench control --object ice-tea --pokes 2`,
+// ±20 % mismatch): re-placed on the same face with the push line and gains chosen before the push, the box passes
+// the goal 18 mm and 16 degrees off; with the planner's search on that face from the estimate after each poke it is
+// reached.
+TEST(ControlledPush, AfterAPokeThePlannerChoosesAgainOnTheSameFace) {
+  const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
+  ControlledPushRequest q = Request("ice-tea", Pose2(0.85973037349535075, -0.31617484690851277, 0.42030827543486837),
+                                    Pose2(1.0933911970229986, -0.43465970927688907, 0.31458336778006163),
+                                    TruthKind::kExact);
+  q.seed = 1000013;
+  q.believed = PerturbParams(truth, 0.2, q.seed);
+  q.believed_uncertainty = 0.2;
+  const struct {
+    double t_s, dx_m, dy_m, dyaw_deg;
+  } pokes[] = {{6.0, 0.0025281241887772634, -0.0096751531298537759, 10.0},
+               {9.0, 0.006482636277214418, -0.007614159631721914, -10.0}};
+  for (const auto& k : pokes) {
+    Perturbation p;
+    p.kind = Perturbation::Kind::kDisplace;
+    p.t_s = k.t_s;
+    p.d_W = Eigen::Vector2d(k.dx_m, k.dy_m);
+    p.dyaw_rad = k.dyaw_deg * kDeg;
+    q.perturbations.push_back(p);
+  }
+  q.replan_after_disturbance = false;
+  const ControlledPushResult fixed = RunControlledPush(q);
+  EXPECT_FALSE(fixed.reached);
+  EXPECT_GT(fixed.final_error_m, 0.01);
+  EXPECT_EQ(fixed.face_choices, 0);
+  q.replan_after_disturbance = true;
+  const ControlledPushResult again = RunControlledPush(q);
+  EXPECT_TRUE(again.reached) << again.end_reason << " " << again.final_error_m << " m "
+                             << again.final_error_rad / kDeg << " deg";
+  EXPECT_EQ(again.faces_touched, 1);
+  EXPECT_EQ(again.face_choices, 2);
+}
+
 // the observer watches the real push only: never the planner's own-model runs (their world is the ellipsoid, their
 // clock starts again at 0), and it sees every step of the real one, in order
 TEST(ControlledPush, TheObserverSeesOnlyTheRealPush) {

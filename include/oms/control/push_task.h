@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -99,6 +100,13 @@ const char* ToString(PoseEstimator estimator);
 /// Parses ToString's names. @throws std::invalid_argument naming the value otherwise.
 PoseEstimator ParsePoseEstimator(const std::string& name);
 
+/// How to push on a given face: what a planner that simulates candidate pushes picks (sim::CheckFeasibility).
+struct FaceChoice {
+  double push_angle_rad = 0.0;  ///< the push line's lean from the face normal (CalcPushingPointOnFace)
+  double homing_gain = 2.5;     ///< PushControllerParams::homing_gain
+  Guidance guidance = Guidance::kAuxiliaryDirection;
+};
+
 struct PushTaskParams {
   PushControllerParams controller;
   PoseTracker::Params tracker;
@@ -135,6 +143,11 @@ struct PushTaskParams {
   /// (PushController::ChoosePushingPoint) also when the law does not track the plan (Guidance::kAuxiliaryDirection)
   bool choose_point_by_plan = true;
   double push_angle_rad = 0.0;
+  /// After a disturbance (the estimator re-seeded: a poke) the finger is re-placed on the same face; when set, this
+  /// is asked, with the estimate X_WO and the face's edge, how to push from there (the simulator's planner sets it
+  /// to its own-model search on that face). nullopt keeps the present choice. Not called for the re-placements
+  /// that only re-centre a leaning push line.
+  std::function<std::optional<FaceChoice>(const geometry::Pose2& X_WO, int edge)> choose_on_face;
 };
 
 /// The whole push as a robot runs it — wait for the camera, go to the pre-contact point, approach until the force
@@ -154,6 +167,8 @@ class PushTask {
   /// "lost_contact", "leaving" (the object moved PushTaskParams::leaving_margin_m farther from the goal than its
   /// closest approach, and than the plan still to go); empty while running.
   const std::string& end_reason() const { return end_reason_; }
+  /// How often PushTaskParams::choose_on_face changed how the finger pushes (after disturbances).
+  int face_choices() const { return face_choices_; }
   const PoseTracker& tracker() const { return tracker_; }
   const prediction::PoseFilter& filter() const { return filter_; }
   /// The estimate the law runs on (PushTaskParams::estimator).
@@ -213,6 +228,7 @@ class PushTask {
                                                          : tracker_.resets();
   }
   TaskPhase phase_ = TaskPhase::kWaitForCamera;
+  int face_choices_ = 0;  // how often choose_on_face changed the push
   std::string end_reason_;
   std::optional<PushingPoint> point_;
   Eigen::Vector3d p_WF_ = Eigen::Vector3d::Zero(), v_WF_ = Eigen::Vector3d::Zero();
@@ -234,7 +250,7 @@ class PushTask {
   Eigen::Vector2d back_off_from_W_ = Eigen::Vector2d::Zero(), back_off_dir_W_ = Eigen::Vector2d::Zero();
   int detour_sign_ = 0;  // to the pre-contact point around the object: +1 counter-clockwise, −1 clockwise, 0 not yet
   double min_goal_distance_m_ = 1e9;  // the estimate's closest approach to the goal during the push [m]
-  void Replace(int edge, double t_s);
+  void Replace(int edge, double t_s, bool disturbed = false);
   void Plan(double t_s, bool keep_unless_no_longer = false);
   static constexpr double kReplanSlack_m = 0.01;
   PushPlan plan_;

@@ -54,6 +54,10 @@ struct ControlledPushRequest {
   /// own model alone still decides whether a goal is declined. 0: the own model alone chooses (docs/control.md,
   /// "Session 8").
   int plan_exact_checks = 3;
+  /// After a disturbance (a poke: the estimator re-seeds) the task re-places the finger on the same face; with this
+  /// the planner first searches that face's push lines, homing gains and guidance again on its own model from the
+  /// new estimate (PushTaskParams::choose_on_face). Needs check_feasibility and plan_candidates.
+  bool replan_after_disturbance = true;
   double success_position_m = 0.005;  ///< success: final error within these, one face, within the time limit
   double success_yaw_rad = 2.0 * 0.017453292519943295;
   /// Push through the arm (robot::ArmFinger): the fingertip velocity the task commands is executed by the KUKA
@@ -98,6 +102,7 @@ struct ControlledPushResult {
   int faces_touched = 0;
   double finger_slip_fraction = 0.0;  ///< share of the pushing steps in which the truth's finger slipped
   double push_time_s = 0.0;
+  int face_choices = 0;  ///< how often the planner re-chose how to push on the face after a disturbance
   int camera_outliers_rejected = 0;  ///< frames the law's estimate did not apply (filter: gated, tracker: outliers)
   /// with ControlledPushRequest::arm: the arm's figures over the run (else 0)
   bool arm_used = false;
