@@ -382,8 +382,9 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
       chosen = t;
     }
   }
-  // Of the best passing candidates, push the one that ends best on the exact limit surface of the believed object:
-  // on the ice tea box 88 % → 96 % of exact ±20 % goals (docs/control.md, "Session 8"). The own-model runs often end
+  // Of the best passing candidates, push the one that ends best on the worse of the own model and the exact limit
+  // surface of the believed object: on the ice tea box 92.4 % → 96.8 % of exact ±20 % goals (docs/control.md,
+  // "Session 8"). The own-model runs often end
   // within a millimetre for several candidates; some of them use the whole cone in a last big turn, which the real
   // surface (7 % less turn at the cone's edge on the cereal box's short face, 3.5× more at the long face's centre)
   // does not give.
@@ -398,7 +399,8 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
       c.world = TruthKind::kExact;
       c.true_cop_offset_m.setZero();  // the believed object: uniform pressure (the hidden offset is the truth's)
       c.sensor_noise = false;
-      const double score = Score(nominal, Run(c, nullptr)) + 1e-3 * i;  // ties: the own model's order
+      // a candidate is as good as the worse of its two models (ties: the own model's order)
+      const double score = std::max(Score(nominal, Run(c, nullptr)), passing[i].score) + 1e-3 * i;
       ++tried;
       if (score < best_exact) {
         best_exact = score;
