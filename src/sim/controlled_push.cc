@@ -261,23 +261,29 @@ Scenario MakeControlledScenario(const ControlledPushRequest& q) {
 
 namespace {
 
+// the push lines × homing gains the planner tries on face `edge` (beta: the usable half-cone)
+void AddFaceCandidates(const ControlledPushRequest& q, int edge, double beta,
+                       std::vector<control::PushTaskParams>& out) {
+  for (double share : {0.0, -0.5, 0.5}) {
+    for (double k : {2.0, 2.5, 3.0}) {
+      control::PushTaskParams t = q.task;
+      t.face_edge = edge;
+      t.push_angle_rad = share * beta;
+      t.controller.homing_gain = k;
+      out.push_back(t);
+    }
+  }
+}
+
 // the candidates the planner tries: the request's own task first, then faces × push angles × homing gains
 std::vector<control::PushTaskParams> Candidates(const ControlledPushRequest& q, int only_edge = -1) {
   std::vector<control::PushTaskParams> out;
   if (only_edge >= 0) {
-    // one face (a re-placement after a disturbance): its push lines × homing gains, and the planned path
+    // one face (a re-placement after a disturbance): its push lines × homing gains on the auxiliary direction, and
+    // the planned path
     const control::PushController controller(models::BoxModel(q.believed), q.task.controller);
-    const double beta = 2.0 * controller.MaxPushAngle();
-    for (double share : {0.0, -0.5, 0.5}) {
-      for (double k : {2.0, 2.5, 3.0}) {
-        control::PushTaskParams t = q.task;
-        t.face_edge = only_edge;
-        t.push_angle_rad = share * beta;
-        t.controller.homing_gain = k;
-        t.controller.guidance = control::Guidance::kAuxiliaryDirection;
-        out.push_back(t);
-      }
-    }
+    AddFaceCandidates(q, only_edge, 2.0 * controller.MaxPushAngle(), out);
+    for (control::PushTaskParams& t : out) t.controller.guidance = control::Guidance::kAuxiliaryDirection;
     control::PushTaskParams t = q.task;
     t.face_edge = only_edge;
     t.push_angle_rad = 0.0;
@@ -313,15 +319,7 @@ std::vector<control::PushTaskParams> Candidates(const ControlledPushRequest& q, 
   const double beta = 2.0 * controller.MaxPushAngle();  // the whole usable half-cone (share 0.5 of atan μ_eff ×2)
   for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
     if (faces[f].first > 0.75) continue;  // a face whose push leads away from the goal
-    for (double share : {0.0, -0.5, 0.5}) {
-      for (double k : {2.0, 2.5, 3.0}) {
-        control::PushTaskParams t = q.task;
-        t.face_edge = faces[f].second;
-        t.push_angle_rad = share * beta;
-        t.controller.homing_gain = k;
-        out.push_back(t);
-      }
-    }
+    AddFaceCandidates(q, faces[f].second, beta, out);
   }
   return out;
 }
@@ -384,10 +382,9 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
   }
   // Of the best passing candidates, push the one that ends best on the worse of the own model and the exact limit
   // surface of the believed object: on the ice tea box 92.4 % → 96.8 % of exact ±20 % goals (docs/control.md,
-  // "Session 8"). The own-model runs often end
-  // within a millimetre for several candidates; some of them use the whole cone in a last big turn, which the real
-  // surface (7 % less turn at the cone's edge on the cereal box's short face, 3.5× more at the long face's centre)
-  // does not give.
+  // "Session 8"). The own-model runs often end within a millimetre for several candidates; some of them use the
+  // whole cone in a last big turn, which the real surface (7 % less turn at the cone's edge on the cereal box's
+  // short face, 3.6× more at its long face's centre) does not give.
   if (nominal.plan_exact_checks > 0 && passing.size() > 1) {
     std::stable_sort(passing.begin(), passing.end(),
                      [](const Passing& a, const Passing& b) { return a.score < b.score; });

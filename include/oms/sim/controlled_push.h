@@ -50,8 +50,8 @@ struct ControlledPushRequest {
   double plan_margin = 1.0;
   /// The planner re-runs this many of its best passing candidates (ideal sensors) on the exact limit surface of the
   /// believed object — its support's Coulomb friction integrated point by point, uniform pressure, the believed
-  /// parameters — instead of the ellipsoid the law is derived on, and pushes the one that ends best there. The
-  /// own model alone still decides whether a goal is declined. 0: the own model alone chooses (docs/control.md,
+  /// parameters — instead of the ellipsoid the law is derived on, and pushes the one whose worse score of the two
+  /// models is lowest. The own model alone still decides whether a goal is declined. 0: the own model alone chooses (docs/control.md,
   /// "Session 8").
   int plan_exact_checks = 3;
   /// After a disturbance (a poke: the estimator re-seeds) the task re-places the finger on the same face; with this
