@@ -354,6 +354,7 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
   double best_score = std::numeric_limits<double>::infinity();
   struct Passing {
     double score;
+    int order;  // in the candidate list (ties keep it)
     control::PushTaskParams task;
     ControlledPushResult result;
   };
@@ -373,7 +374,7 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
       noisy.seed = c.seed ^ 0x706c616eULL;  // "plan"
       score = std::max(score, Score(nominal, Run(noisy, nullptr)));
     }
-    if (score < 1.0) passing.push_back({score, t, r});
+    if (score < 1.0) passing.push_back({score, static_cast<int>(passing.size()), t, r});
     if (score < best_score) {
       best_score = score;
       best = r;
@@ -386,8 +387,11 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
   // whole cone in a last big turn, which the real surface (7 % less turn at the cone's edge on the cereal box's
   // short face, 3.6× more at its long face's centre) does not give.
   if (nominal.plan_exact_checks > 0 && passing.size() > 1) {
-    std::stable_sort(passing.begin(), passing.end(),
-                     [](const Passing& a, const Passing& b) { return a.score < b.score; });
+    // std::sort with the list order as tie-break, not std::stable_sort: GCC 12's temporary buffer for it frees with
+    // the wrong deallocator under AddressSanitizer (alloc-dealloc-mismatch)
+    std::sort(passing.begin(), passing.end(), [](const Passing& a, const Passing& b) {
+      return a.score < b.score || (a.score == b.score && a.order < b.order);
+    });
     double best_exact = std::numeric_limits<double>::infinity();
     const int n = std::min(nominal.plan_exact_checks, static_cast<int>(passing.size()));
     for (int i = 0; i < n; ++i) {
