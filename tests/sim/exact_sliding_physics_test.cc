@@ -1,5 +1,6 @@
 #include "oms/sim/exact_sliding_physics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -7,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -19,6 +21,8 @@
 #include "oms/mechanics/exact_limit_surface.h"
 #include "oms/mechanics/planar_sliding.h"
 #include "oms/mechanics/pressure_distribution.h"
+#include "oms/models/box_model.h"
+#include "oms/models/object_catalog.h"
 
 namespace oms::sim {
 namespace {
@@ -435,6 +439,67 @@ TEST(ExactSlidingPhysicsTest, BadInputsThrowWithValues) {
               }),
               HasSubstr("must not have all its force at O"));
   EXPECT_THAT(ThrownMessage([&] { physics.SetPose(Pose2(0.0, inf, 0.0)); }), HasSubstr("pose must be finite"));
+}
+
+
+// Near a pure translation along a unit h the exact surface's torque grows as m = μ f_n (hᵀ J h) ω/v, J the pressure's
+// second moment about O (BoxModel::pressure_second_moment_O): point i moves along h + (ω/v)(h·ρ_i) h⊥ to first order,
+// and its force's moment about O is μ w_i (ρ_i × h + (ω/v)(h·ρ_i)²). The closed form against a central difference of
+// the integrated load, for the catalog's boxes (uniform pressure) and one with its centre of mass off the centre
+// (linear pressure)
+TEST(ExactSlidingPhysics, TorqueNearATranslationIsTheSecondMomentAlongIt) {
+  std::vector<models::BoxParams> boxes;
+  for (const char* name : {"ice-tea", "coffee", "cereal"}) boxes.push_back(models::ResolveObject(name));
+  models::BoxParams offset = models::ResolveObject("cereal");
+  offset.com_offset_m = Eigen::Vector3d(0.005, -0.003, 0.0);
+  boxes.push_back(offset);
+  for (const models::BoxParams& p : boxes) {
+    const models::BoxModel model(p);
+    const PressureDistribution pressure =
+        p.com_offset_m.head<2>().isZero()
+            ? PressureDistribution::Uniform(model.support_O(), p.weight_N(), 200)
+            : PressureDistribution::Linear(model.support_O(), Eigen::Vector2d::Zero(), p.weight_N(), 200);
+    const ExactSlidingPhysics physics(pressure, TableFriction(kTableMu), kStickyFinger);
+    const Eigen::Matrix2d& j = model.pressure_second_moment_O();
+    for (double angle : {0.0, 0.4, 1.1, std::numbers::pi / 2, 2.5}) {
+      const Eigen::Vector2d h(std::cos(angle), std::sin(angle));
+      const double eps = 1e-4;  // ω/v [1/m]
+      const double dm = (physics.CalcLoad(Twist2(h, eps)).W_kinetic_O.tau -
+                         physics.CalcLoad(Twist2(h, -eps)).W_kinetic_O.tau) / (2.0 * eps);
+      const double c2 = h.dot(j * h);
+      EXPECT_NEAR(dm / physics.f_max_kinetic(), c2, 2e-3 * c2) << p.name << " angle " << angle;
+    }
+  }
+  // and the two lengths differ: on the cereal box's long face the ellipsoid's c² is 12 times the exact one's
+  const models::BoxModel cereal(models::ResolveObject("cereal"));
+  const double c = cereal.sliding().c();
+  const double short_side = std::min(cereal.params().dimensions_m.x(), cereal.params().dimensions_m.y());
+  EXPECT_GT(c * c, 10.0 * short_side * short_side / 12.0);
+}
+
+// So a sticking finger at a face centre, pushing with a little lateral speed v_l, turns the box at
+// ω = −l₂ v_l with l₂ = r/(hᵀJh + r²) on the exact surface, where the ellipsoid says r/(c² + r²) (docs/control.md,
+// "The exact surface near a translation")
+TEST(ExactSlidingPhysics, StickingTurnAtAFaceCentreFollowsTheSecondMoment) {
+  for (const char* name : {"ice-tea", "coffee", "cereal"}) {
+    const models::BoxParams p = models::ResolveObject(name);
+    const models::BoxModel model(p);
+    ExactSlidingPhysics physics(PressureDistribution::Uniform(model.support_O(), p.weight_N(), 160),
+                                TableFriction(kTableMu), kStickyFinger);
+    for (int axis = 0; axis < 2; ++axis) {
+      // the finger on the −x (axis 0) or −y face centre, pushing along +x or +y
+      const double r = 0.5 * p.dimensions_m[axis];
+      const Eigen::Vector2d n = axis == 0 ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d(0.0, 1.0);
+      const Eigen::Vector2d t(-n.y(), n.x());
+      const double v_l = 0.02 * 0.05;  // s = 0.05 per unit forward speed
+      physics.ResetWarmStart();
+      const ContactSolution sol = physics.Solve(Pose2(), -r * n, n, 0.02 * n + v_l * t);
+      ASSERT_EQ(sol.mode, ContactMode::kSticking) << name;
+      const double c2_exact = n.dot(model.pressure_second_moment_O() * n);
+      const double l2_exact = r / (c2_exact + r * r);
+      EXPECT_NEAR(-sol.V_WO_O.w / v_l, l2_exact, 0.02 * l2_exact) << name << " axis " << axis;
+    }
+  }
 }
 
 }  // namespace
