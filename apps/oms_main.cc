@@ -469,6 +469,7 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"push_time_s", r.push_time_s},
             {"faces_touched", r.faces_touched},
             {"finger_slip_fraction", r.finger_slip_fraction},
+            {"cone_limited_fraction", r.cone_limited_fraction},
             {"camera_outliers_rejected", r.camera_outliers_rejected},
             {"predicted_error_mm", 1e3 * r.feasibility.predicted_error_m},
             {"predicted_error_deg", r.feasibility.predicted_error_rad * kDeg}};
@@ -528,9 +529,10 @@ Instance ResolveInstance(const std::string& object, const BeliefOptions& b) {
 json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
                     bool arm, bool impedance, const std::string& estimator, const BeliefOptions& belief,
-                    const std::string& html, int plan_exact_checks) {
+                    const std::string& html, int plan_exact_checks, double plan_saturation_weight) {
   oms::sim::ControlledPushRequest q;
   q.plan_exact_checks = plan_exact_checks;
+  q.plan_saturation_weight = plan_saturation_weight;
   q.task.estimator = oms::control::ParsePoseEstimator(estimator);
   const Instance inst = ResolveInstance(object, belief);
   q.truth = inst.truth;
@@ -567,6 +569,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   j["alerts"] = alerts;
   j["mismatch"] = mismatch;
   j["plan_exact_checks"] = q.plan_exact_checks;
+  j["plan_saturation_weight"] = q.plan_saturation_weight;
   j["estimator"] = oms::control::ToString(q.task.estimator);
   j["log"] = log_path.empty() ? json(nullptr) : json(log_path);
   j["truth_seed"] = belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr);
@@ -617,7 +620,7 @@ double Percentile(std::vector<double> v, double p) {
 
 json BenchControl(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
                   int threads, bool list_trials, int pokes, bool arm, bool impedance, const std::string& estimator,
-                  const BeliefOptions& belief, int plan_exact_checks) {
+                  const BeliefOptions& belief, int plan_exact_checks, double plan_saturation_weight) {
   if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
   const Instance inst = ResolveInstance(object, belief);
   const BoxParams& p = inst.truth;
@@ -632,6 +635,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().arm_options.joint_impedance = impedance;
     reqs.back().task.estimator = oms::control::ParsePoseEstimator(estimator);
     reqs.back().plan_exact_checks = plan_exact_checks;
+    reqs.back().plan_saturation_weight = plan_saturation_weight;
   }
   std::vector<oms::sim::ControlledPushResult> res(reqs.size());
   std::vector<std::string> errors(reqs.size());
@@ -697,7 +701,8 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"threads", n_threads},
             {"truth_seed", belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr)},
             {"believed_sources", inst.sources},
-            {"plan_exact_checks", plan_exact_checks}};
+            {"plan_exact_checks", plan_exact_checks},
+            {"plan_saturation_weight", plan_saturation_weight}};
   if (list_trials) j["trial_results"] = list;
   return j;
 }
@@ -850,6 +855,11 @@ int main(int argc, char** argv) {
                    "with --from/--to: re-run this many of the planner's best passing pushes on the exact limit surface "
                    "of the believed object and push the best there (default 3; 0: the own model alone)")
       ->check(CLI::Range(0, 100));
+  double push_saturation_weight = 1.0;
+  push->add_option("--plan-saturation-weight", push_saturation_weight,
+                   "with --from/--to: rank the planner's passing pushes by their final error plus this times the share "
+                   "of the push clipped to the motion cone (default 1; 0: by the final error alone)")
+      ->check(CLI::Range(0.0, 100.0));
   bool push_arm = false;
   push->add_flag("--arm", push_arm, "with --from/--to: push through the simulated arm (VFclik IK, force from joint torques)");
   bool push_impedance = false;
@@ -897,6 +907,11 @@ int main(int argc, char** argv) {
                     "control: re-run this many of the planner's best passing pushes on the exact limit surface of the "
                     "believed object and push the best there (default 3; 0: the own model alone)")
       ->check(CLI::Range(0, 100));
+  double bench_saturation_weight = 1.0;
+  bench->add_option("--plan-saturation-weight", bench_saturation_weight,
+                    "control: rank the planner's passing pushes by their final error plus this times the share of the "
+                    "push clipped to the motion cone (default 1; 0: by the final error alone)")
+      ->check(CLI::Range(0.0, 100.0));
   bench->add_flag("--list", bench_list, "control: include every trial's result");
   bench->add_option("--pokes", bench_pokes, "control: strong pokes (10 mm, 10 deg) per trial, 3 s apart from 6 s (default 0)");
   bool bench_arm = false;
@@ -983,7 +998,8 @@ int main(int argc, char** argv) {
                                                  bench_threads, bench_plot)
           : bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                    bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
-                                                   bench_estimator, bench_belief, bench_exact_checks)
+                                                   bench_estimator, bench_belief, bench_exact_checks,
+                                                   bench_saturation_weight)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -1007,7 +1023,8 @@ int main(int argc, char** argv) {
       } else if (*push && (!push_from.empty() || !push_to.empty())) {
         if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
-                             push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks);
+                             push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks,
+                             push_saturation_weight);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

@@ -144,7 +144,7 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     }
     return r;
   };
-  std::int64_t push_steps = 0, slip_steps = 0;
+  std::int64_t push_steps = 0, slip_steps = 0, cone_steps = 0;
   std::vector<Eigen::Vector3d> arm_points_W;  // logged arm drawing (joint origins)
   Readings readings;
   while (!task.done() && !world.done()) {
@@ -168,6 +168,9 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     }
     if (task.phase() == control::TaskPhase::kPush && world.truth().in_contact) {
       ++push_steps;
+      if (task.last_command().status == control::PushStatus::kPushing && task.last_command().cone_limited) {
+        ++cone_steps;
+      }
       const auto mode = world.truth().mode;
       if (mode == mechanics::ContactMode::kSlidingPositive || mode == mechanics::ContactMode::kSlidingNegative) {
         ++slip_steps;
@@ -184,6 +187,8 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   out.duration_s = world.time();
   out.faces_touched = task.faces_touched();
   out.finger_slip_fraction = push_steps > 0 ? static_cast<double>(slip_steps) / static_cast<double>(push_steps) : 0.0;
+  out.cone_limited_fraction =
+      push_steps > 0 ? static_cast<double>(cone_steps) / static_cast<double>(push_steps) : 0.0;
   out.push_time_s = task.push_time_s();
   // the frames the estimate the law ran on did not apply (the camera predictor believes every frame)
   switch (task_params.estimator) {
@@ -352,6 +357,7 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
                                       int only_edge = -1) {
   control::PushTaskParams chosen = nominal.task;
   double best_score = std::numeric_limits<double>::infinity();
+  const double w_sat = nominal.plan_saturation_weight;
   struct Passing {
     double score;
     int order;  // in the candidate list (ties keep it)
@@ -374,7 +380,9 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
       noisy.seed = c.seed ^ 0x706c616eULL;  // "plan"
       score = std::max(score, Score(nominal, Run(noisy, nullptr)));
     }
-    if (score < 1.0) passing.push_back({score, static_cast<int>(passing.size()), t, r});
+    if (score < 1.0) {
+      passing.push_back({score + w_sat * r.cone_limited_fraction, static_cast<int>(passing.size()), t, r});
+    }
     if (score < best_score) {
       best_score = score;
       best = r;
@@ -401,7 +409,9 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
       c.true_cop_offset_m.setZero();  // the believed object: uniform pressure (the hidden offset is the truth's)
       c.sensor_noise = false;
       // a candidate is as good as the worse of its two models (ties: the own model's order)
-      const double score = std::max(Score(nominal, Run(c, nullptr)), passing[i].score) + 1e-3 * i;
+      const ControlledPushResult rx = Run(c, nullptr);
+      const double score =
+          std::max(Score(nominal, rx) + w_sat * rx.cone_limited_fraction, passing[i].score) + 1e-3 * i;
       ++tried;
       if (score < best_exact) {
         best_exact = score;
@@ -463,6 +473,10 @@ Feasibility CheckFeasibility(const ControlledPushRequest& q) {
 }
 
 ControlledPushResult RunControlledPush(const ControlledPushRequest& q, JsonlLog* log) {
+  if (!(std::isfinite(q.plan_saturation_weight) && q.plan_saturation_weight >= 0.0)) {
+    throw std::invalid_argument("plan_saturation_weight must be finite and >= 0, got " +
+                                internal::Str(q.plan_saturation_weight));
+  }
   ControlledPushResult out;
   if (q.check_feasibility) {
     out.feasibility = CheckFeasibility(q);

@@ -200,12 +200,16 @@ TEST(Cli, BenchControlReportsRates) {
   EXPECT_TRUE(j["final_error_mm"].contains("median"));
   EXPECT_TRUE(j["final_error_deg"].contains("p95"));
   EXPECT_EQ(j["plan_exact_checks"].get<int>(), 3);  // the default
+  EXPECT_EQ(j["plan_saturation_weight"].get<double>(), 1.0);  // the default
   // seeded: the same figures again
   EXPECT_EQ(Json("bench control --object coffee --trials 4 --world ellipsoid --mismatch 0 --seed 3 --json")["final_error_mm"],
             j["final_error_mm"]);
   EXPECT_EQ(Json("bench control --object coffee --trials 1 --world ellipsoid --mismatch 0 --seed 3 --plan-exact-checks 0 "
                  "--json")["plan_exact_checks"].get<int>(),
             0);
+  EXPECT_EQ(Json("bench control --object coffee --trials 1 --world ellipsoid --mismatch 0 --seed 3 "
+                 "--plan-saturation-weight 0.5 --json")["plan_saturation_weight"].get<double>(),
+            0.5);
 }
 
 // sec. 5.1 executed in MuJoCo: the planned height, and what the box did
@@ -274,6 +278,9 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"bench control --object ice-tea --trials 0 --json", 1, "--trials"},
       {"bench control --object ice-tea --trials 2 --plan-exact-checks -1 --json", 2, "--plan-exact-checks"},
       {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --plan-exact-checks abc --json", 2, "--plan-exact-checks"},
+      {"bench control --object ice-tea --trials 2 --plan-saturation-weight -1 --json", 2, "--plan-saturation-weight"},
+      {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --plan-saturation-weight nan --json", 1,
+       "plan_saturation_weight must be finite"},
       {"slide ice-tea --distance -1 --json", 1, "distance"},
       {"slide ice-tea --json", 2, "--distance"},
       {"topple ice-tea --world exact --json", 1, "needs the 'mujoco' world"},

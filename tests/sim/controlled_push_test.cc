@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -95,6 +96,38 @@ TEST(ControlledPush, ChoosesAmongPassingCandidatesOnTheExactSurfaceOfTheBelieved
   EXPECT_EQ(checked.feasibility.candidates_tried, own.feasibility.candidates_tried + 3);
 }
 
+// Bench trial 56 of `oms bench control --object ice-tea --world exact` (±20 % mismatch). Ranked by the final error
+// alone, the planner pushes a candidate that spends a quarter of the push at the edge of the motion cone; it ends
+// within a millimetre on both of the planner's models and passes the goal 8 mm and 5 degrees off on the truth. Ranked
+// with the share of the push clipped to the cone, it pushes one with curvature in reserve, which reaches the goal.
+TEST(ControlledPush, PrefersPassingCandidatesWithCurvatureInReserve) {
+  const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
+  ControlledPushRequest q = Request("ice-tea", Pose2(0.8288172759571466, -0.2047439889776298, 50.818326905720475 * kDeg),
+                                    Pose2(0.8096596423964705, 0.07734374679380762, 36.48454822566911 * kDeg),
+                                    TruthKind::kExact);
+  q.seed = 1000059;
+  q.believed = PerturbParams(truth, 0.2, q.seed);
+  q.believed_uncertainty = 0.2;
+  q.plan_saturation_weight = 0.0;
+  const ControlledPushResult by_error = RunControlledPush(q);
+  EXPECT_FALSE(by_error.declined);
+  EXPECT_FALSE(by_error.reached);
+  EXPECT_GT(by_error.final_error_m, 0.006);
+  EXPECT_GT(by_error.final_error_rad, 4.0 * kDeg);
+  EXPECT_GT(by_error.cone_limited_fraction, 0.2);
+  q.plan_saturation_weight = 1.0;
+  const ControlledPushResult in_reserve = RunControlledPush(q);
+  EXPECT_TRUE(in_reserve.reached) << in_reserve.end_reason << " " << in_reserve.final_error_m << " m "
+                                  << in_reserve.final_error_rad / kDeg << " deg";
+  EXPECT_LT(in_reserve.final_error_m, 0.002);
+  EXPECT_LT(in_reserve.final_error_rad, 0.5 * kDeg);
+  EXPECT_LT(in_reserve.cone_limited_fraction, 0.5 * by_error.cone_limited_fraction);
+  // the same number of planning runs: only the ranking changed
+  EXPECT_EQ(in_reserve.feasibility.candidates_tried, by_error.feasibility.candidates_tried);
+  q.plan_saturation_weight = std::nan("");
+  EXPECT_THROW(RunControlledPush(q), std::invalid_argument);
+}
+
 // Two strong pokes (10 mm, 10 degrees) mid-push (bench trial 10 of `oms bench control --object ice-tea --pokes 2`,
 // ±20 % mismatch): re-placed on the same face with the push line and gains chosen before the push, the box passes
 // the goal 18 mm and 16 degrees off; with the planner's search on that face from the estimate after each poke it is
@@ -119,6 +152,9 @@ TEST(ControlledPush, AfterAPokeThePlannerChoosesAgainOnTheSameFace) {
     p.dyaw_rad = k.dyaw_deg * kDeg;
     q.perturbations.push_back(p);
   }
+  // ranked by the final error alone, as when this case was found: the test is about the re-choice after a poke, and
+  // the saturation ranking (plan_saturation_weight) changes the first choice on this trial
+  q.plan_saturation_weight = 0.0;
   q.replan_after_disturbance = false;
   const ControlledPushResult fixed = RunControlledPush(q);
   EXPECT_FALSE(fixed.reached);

@@ -54,6 +54,11 @@ struct ControlledPushRequest {
   /// models is lowest. The own model alone still decides whether a goal is declined. 0: the own model alone chooses (docs/control.md,
   /// "Session 8").
   int plan_exact_checks = 3;
+  /// The planner ranks its passing candidates, and judges them on both models, by score + this × the share of the
+  /// push the law spent clipped to the motion cone (ControlledPushResult::cone_limited_fraction): a push that needs
+  /// the whole cone for long has no curvature in reserve for what its model does not know. The score is the final
+  /// error over the success bounds (1 = at the bound). 0: by the final error alone (docs/control.md, "Session 9").
+  double plan_saturation_weight = 1.0;
   /// After a disturbance (a poke: the estimator re-seeds) the task re-places the finger on the same face; with this
   /// the planner first searches that face's push lines, homing gains and guidance again on its own model from the
   /// new estimate (PushTaskParams::choose_on_face). Needs check_feasibility and plan_candidates.
@@ -101,6 +106,9 @@ struct ControlledPushResult {
   double duration_s = 0.0;
   int faces_touched = 0;
   double finger_slip_fraction = 0.0;  ///< share of the pushing steps in which the truth's finger slipped
+  /// share of the pushing steps in which the law's command was clipped to the motion cone (the push had no
+  /// curvature in reserve)
+  double cone_limited_fraction = 0.0;
   double push_time_s = 0.0;
   int face_choices = 0;  ///< how often the planner re-chose how to push on the face after a disturbance
   int camera_outliers_rejected = 0;  ///< frames the law's estimate did not apply (filter: gated, tracker: outliers)
@@ -128,7 +136,8 @@ Scenario MakeControlledScenario(const ControlledPushRequest& request);
 Feasibility CheckFeasibility(const ControlledPushRequest& request);
 
 /// The whole pipeline — feasibility, approach, push, stop, retreat — in the simulator; metrics read the truth.
-/// @throws std::invalid_argument / std::runtime_error from the scenario or the truth.
+/// @throws std::invalid_argument / std::runtime_error from the scenario or the truth, std::invalid_argument for a
+/// plan_saturation_weight that is negative or not finite.
 ControlledPushResult RunControlledPush(const ControlledPushRequest& request, JsonlLog* log = nullptr);
 
 /// A `controlled: true` scenario: the controller (believing the scenario's object exactly) pushes from the
