@@ -36,21 +36,6 @@ mechanics::EllipsoidalLimitSurface MakeLimitSurface(const BoxParams& p, const ge
   return mechanics::EllipsoidalLimitSurface::ForPressure(pressure, mu);
 }
 
-// J = (1/f_n) Σ p_i ρ_i ρ_iᵀ about O: diag(l_x², l_y²)/12 for the uniform pressure of a centred rectangle, summed on
-// the linear pressure's grid otherwise
-Eigen::Matrix2d MakeSecondMoment(const BoxParams& p, const geometry::Polygon& support_O) {
-  const Eigen::Vector3d& d = p.dimensions_m;
-  if (p.com_offset_m.head<2>().isZero()) return Eigen::Vector2d(d.x() * d.x() / 12.0, d.y() * d.y() / 12.0).asDiagonal();
-  const auto pressure =
-      mechanics::PressureDistribution::Linear(support_O, Eigen::Vector2d::Zero(), p.weight_N(), kPressureCells);
-  Eigen::Matrix2d j = Eigen::Matrix2d::Zero();
-  for (std::size_t i = 0; i < pressure.forces().size(); ++i) {
-    const Eigen::Vector2d rho = pressure.point(static_cast<int>(i));
-    j += pressure.forces()[i] * rho * rho.transpose();
-  }
-  return j / pressure.total_force();
-}
-
 using internal::Str;
 
 }  // namespace
@@ -78,8 +63,24 @@ BoxModel::BoxModel(BoxParams params)
       support_O_(MakeSupport(params_)),
       limit_surface_(MakeLimitSurface(params_, support_O_)),
       sliding_(limit_surface_),
-      topple_slide_(support_O_, p_OCm(), params_.mass_kg, params_.mu_table.mu_static),
-      pressure_second_moment_O_(MakeSecondMoment(params_, support_O_)) {}
+      topple_slide_(support_O_, p_OCm(), params_.mass_kg, params_.mu_table.mu_static) {}
+
+// J = (1/f_n) Σ p_i ρ_i ρ_iᵀ about O: diag(l_x², l_y²)/12 for the uniform pressure of a centred rectangle, summed on
+// the linear pressure's grid (the one m_max is integrated on) otherwise
+Eigen::Matrix2d BoxModel::CalcPressureSecondMoment() const {
+  const Eigen::Vector3d& d = params_.dimensions_m;
+  if (params_.com_offset_m.head<2>().isZero()) {
+    return Eigen::Vector2d(d.x() * d.x() / 12.0, d.y() * d.y() / 12.0).asDiagonal();
+  }
+  const auto pressure =
+      mechanics::PressureDistribution::Linear(support_O_, Eigen::Vector2d::Zero(), params_.weight_N(), kPressureCells);
+  Eigen::Matrix2d j = Eigen::Matrix2d::Zero();
+  for (std::size_t i = 0; i < pressure.forces().size(); ++i) {
+    const Eigen::Vector2d rho = pressure.point(static_cast<int>(i));
+    j += pressure.forces()[i] * rho * rho.transpose();
+  }
+  return j / pressure.total_force();
+}
 
 FacePoint BoxModel::PointOnFace(Face face, double offset_m, double height_m) const {
   const Eigen::Vector3d& d = params_.dimensions_m;

@@ -443,7 +443,7 @@ TEST(ExactSlidingPhysicsTest, BadInputsThrowWithValues) {
 
 
 // Near a pure translation along a unit h the exact surface's torque grows as m = μ f_n (hᵀ J h) ω/v, J the pressure's
-// second moment about O (BoxModel::pressure_second_moment_O): point i moves along h + (ω/v)(h·ρ_i) h⊥ to first order,
+// second moment about O (BoxModel::CalcPressureSecondMoment): point i moves along h + (ω/v)(h·ρ_i) h⊥ to first order,
 // and its force's moment about O is μ w_i (ρ_i × h + (ω/v)(h·ρ_i)²). The closed form against a central difference of
 // the integrated load, for the catalog's boxes (uniform pressure) and one with its centre of mass off the centre
 // (linear pressure)
@@ -460,7 +460,7 @@ TEST(ExactSlidingPhysics, TorqueNearATranslationIsTheSecondMomentAlongIt) {
             ? PressureDistribution::Uniform(model.support_O(), p.weight_N(), 200)
             : PressureDistribution::Linear(model.support_O(), Eigen::Vector2d::Zero(), p.weight_N(), 200);
     const ExactSlidingPhysics physics(pressure, TableFriction(kTableMu), kStickyFinger);
-    const Eigen::Matrix2d& j = model.pressure_second_moment_O();
+    const Eigen::Matrix2d j = model.CalcPressureSecondMoment();
     for (double angle : {0.0, 0.4, 1.1, std::numbers::pi / 2, 2.5}) {
       const Eigen::Vector2d h(std::cos(angle), std::sin(angle));
       const double eps = 1e-4;  // ω/v [1/m]
@@ -478,8 +478,8 @@ TEST(ExactSlidingPhysics, TorqueNearATranslationIsTheSecondMomentAlongIt) {
 }
 
 // So a sticking finger at a face centre, pushing with a little lateral speed v_l, turns the box at
-// ω = −l₂ v_l with l₂ = r/(hᵀJh + r²) on the exact surface, where the ellipsoid says r/(c² + r²) (docs/control.md,
-// "The exact surface near a translation")
+// ω = −l₂ v_l with l₂ = r/(hᵀJh + r²) on the exact surface, where the ellipsoid says r/(c² + r²)
+// (docs/limit_surface.md, "Near a pure translation")
 TEST(ExactSlidingPhysics, StickingTurnAtAFaceCentreFollowsTheSecondMoment) {
   for (const char* name : {"ice-tea", "coffee", "cereal"}) {
     const models::BoxParams p = models::ResolveObject(name);
@@ -495,7 +495,7 @@ TEST(ExactSlidingPhysics, StickingTurnAtAFaceCentreFollowsTheSecondMoment) {
       physics.ResetWarmStart();
       const ContactSolution sol = physics.Solve(Pose2(), -r * n, n, 0.02 * n + v_l * t);
       ASSERT_EQ(sol.mode, ContactMode::kSticking) << name;
-      const double c2_exact = n.dot(model.pressure_second_moment_O() * n);
+      const double c2_exact = n.dot(model.CalcPressureSecondMoment() * n);
       const double l2_exact = r / (c2_exact + r * r);
       EXPECT_NEAR(-sol.V_WO_O.w / v_l, l2_exact, 0.02 * l2_exact) << name << " axis " << axis;
     }

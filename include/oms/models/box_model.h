@@ -50,8 +50,9 @@ class BoxModel {
   const mechanics::ToppleSlideModel& topple_slide() const { return topple_slide_; }
   /// The pressure's second moment about O, J = (1/f_n) ∫ p ρ ρᵀ dA [m²] (ρ from O). Along a unit direction h,
   /// hᵀ J h is the square of the characteristic length the exact (integrated Coulomb) limit surface has near a pure
-  /// translation along h (docs/control.md, "The exact surface near a translation"); the ellipsoid uses one c for all.
-  const Eigen::Matrix2d& pressure_second_moment_O() const { return pressure_second_moment_O_; }
+  /// translation along h; the ellipsoid uses one c for all (docs/limit_surface.md, "Near a pure translation").
+  /// Closed form for a centred box; with a centre-of-mass offset, summed on the linear pressure's grid at each call.
+  Eigen::Matrix2d CalcPressureSecondMoment() const;
 
   /// The point of `face` at `offset_m` from the face centre (along +y on the ±x faces, along +x on the ±y faces) and
   /// `height_m` above the table. @throws std::invalid_argument if the point is off the face.
@@ -63,7 +64,6 @@ class BoxModel {
   mechanics::EllipsoidalLimitSurface limit_surface_;
   mechanics::PlanarSlidingModel sliding_;
   mechanics::ToppleSlideModel topple_slide_;
-  Eigen::Matrix2d pressure_second_moment_O_;
 };
 
 }  // namespace oms::models
