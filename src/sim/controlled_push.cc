@@ -359,7 +359,7 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
   double best_score = std::numeric_limits<double>::infinity();
   const double w_sat = nominal.plan_saturation_weight;
   struct Passing {
-    double score;
+    double rank;  // the own-model score + w_sat × the share of the push clipped to the cone
     int order;  // in the candidate list (ties keep it)
     control::PushTaskParams task;
     ControlledPushResult result;
@@ -398,7 +398,7 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
     // std::sort with the list order as tie-break, not std::stable_sort: GCC 12's temporary buffer for it frees with
     // the wrong deallocator under AddressSanitizer (alloc-dealloc-mismatch)
     std::sort(passing.begin(), passing.end(), [](const Passing& a, const Passing& b) {
-      return a.score < b.score || (a.score == b.score && a.order < b.order);
+      return a.rank < b.rank || (a.rank == b.rank && a.order < b.order);
     });
     double best_exact = std::numeric_limits<double>::infinity();
     const int n = std::min(nominal.plan_exact_checks, static_cast<int>(passing.size()));
@@ -411,7 +411,7 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
       // a candidate is as good as the worse of its two models (ties: the own model's order)
       const ControlledPushResult rx = Run(c, nullptr);
       const double score =
-          std::max(Score(nominal, rx) + w_sat * rx.cone_limited_fraction, passing[i].score) + 1e-3 * i;
+          std::max(Score(nominal, rx) + w_sat * rx.cone_limited_fraction, passing[i].rank) + 1e-3 * i;
       ++tried;
       if (score < best_exact) {
         best_exact = score;

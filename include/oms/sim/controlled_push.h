@@ -58,6 +58,7 @@ struct ControlledPushRequest {
   /// push the law spent clipped to the motion cone (ControlledPushResult::cone_limited_fraction): a push that needs
   /// the whole cone for long has no curvature in reserve for what its model does not know. The score is the final
   /// error over the success bounds (1 = at the bound). 0: by the final error alone (docs/control.md, "Session 9").
+  /// It ranks only where there is a choice: with plan_exact_checks > 0 and at least two passing candidates.
   double plan_saturation_weight = 1.0;
   /// After a disturbance (a poke: the estimator re-seeds) the task re-places the finger on the same face; with this
   /// the planner first searches that face's push lines, homing gains and guidance again on its own model from the
