@@ -173,7 +173,23 @@ PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG
       controller_(believed, params.controller),
       tracker_(believed, params.tracker),
       filter_(believed, params.filter),
-      camera_(believed) {}
+      camera_(believed),
+      X_WWhat_(params.camera_calibration.Inverse()) {}
+
+void UseCameraCalibration(PushTaskParams& params, const geometry::Pose2& X_hatW_W, double residual_std_m,
+                          double residual_std_rad) {
+  if (!X_hatW_W.vector().allFinite()) throw std::invalid_argument("the camera calibration must be finite");
+  if (!(std::isfinite(residual_std_m) && residual_std_m > 0.0) ||
+      !(std::isfinite(residual_std_rad) && residual_std_rad > 0.0)) {
+    throw std::invalid_argument("the camera calibration's residual stds must be finite and > 0, got " +
+                                std::to_string(residual_std_m) + " m, " + std::to_string(residual_std_rad) + " rad");
+  }
+  params.camera_calibration = X_hatW_W;
+  params.tracker.bias_prior_std_m = residual_std_m;
+  params.tracker.yaw_bias_prior_std_rad = residual_std_rad;
+  params.filter.bias_prior_std_m = residual_std_m;
+  params.filter.yaw_bias_prior_std_rad = residual_std_rad;
+}
 
 int PushTask::faces_touched() const { return std::popcount(faces_mask_); }
 
@@ -304,9 +320,11 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     if (touching_) last_touch_s_ = t_s;
   }
   if (camera) {
-    tracker_.OnCamera(*camera);
-    filter_.OnCamera(*camera);
-    camera_.OnCamera(*camera);
+    sim::CameraReading frame = *camera;
+    frame.X_WO = X_WWhat_ * frame.X_WO;  // the measured calibration removed (identity without one)
+    tracker_.OnCamera(frame);
+    filter_.OnCamera(frame);
+    camera_.OnCamera(frame);
   }
   if (finger) {
     tracker_.Propagate(t_s, p_WF_.head<2>(), v_WF_.head<2>(), params_.finger_radius_m,

@@ -556,6 +556,12 @@ void FingerProcedureOptions::Validate() const {
   positive("max_push_time_s", max_push_time_s);
   positive("poke_speed_mps", poke_speed_mps);
   positive("rest_window_s", rest_window_s);
+  positive("touch_speed_mps", touch_speed_mps);
+  positive("calibration_rest_window_s", calibration_rest_window_s);
+  if (!(calibration_touch_span_share > 0.0 && calibration_touch_span_share < 0.5)) {
+    throw std::invalid_argument("FingerProcedureOptions.calibration_touch_span_share must be in (0, 0.5), got " +
+                                internal::Str(calibration_touch_span_share));
+  }
   if (!(max_angle_rad > 0.0 && max_angle_rad < 0.5 * 3.141592653589793)) {
     throw std::invalid_argument("FingerProcedureOptions.max_angle_rad must be in (0, π/2), got " +
                                 internal::Str(max_angle_rad));
@@ -657,6 +663,160 @@ CopOffsetTrial RunCopOffsetTrial(sim::World& world, const models::BoxParams& bel
     out.status = e.what();
   }
   return out;
+}
+
+sim::Scenario MakeCameraCalibrationScenario(const models::BoxParams& box, const geometry::Pose2& X_WO,
+                                            const FingerProcedureOptions& options, std::uint64_t seed) {
+  box.Validate();
+  options.Validate();
+  if (!X_WO.vector().allFinite()) throw std::invalid_argument("the calibration box's pose must be finite");
+  sim::Scenario s;
+  s.source = "camera calibration";
+  s.object = box;
+  s.object.com_offset_m.setZero();  // a calibration box: the camera and the touches see the same centre
+  s.truth = options.world;
+  s.seed = seed;
+  s.duration_s = 1e6;  // the procedure decides when it is done
+  s.initial_pose = X_WO;
+  s.finger_height_m = options.finger_height_m;
+  s.finger_start_W = X_WO * Eigen::Vector2d(-0.5 * box.dimensions_m.x() - s.finger.radius_m - 0.02, 0.0);
+  s.Validate();
+  return s;
+}
+
+namespace {
+
+// one calibration touch: the camera's rest pose while the finger touched, the fingertip centre then (true W), and
+// the touched face
+struct Touch {
+  geometry::Pose2 Z_hatW;  // camera pose (reads X_ŴW · X_WO)
+  Eigen::Vector2d p_WF;
+  FaceFrame face;
+};
+
+Touch DoTouch(Robot& robot, const FaceFrame& face, double u, const FingerProcedureOptions& o) {
+  const double r = robot.radius_m();
+  robot.MoveTo(StandoffPoint_W(robot.pose(), face, u, r + o.standoff_m), o.move_speed_mps);
+  robot.Wait(0.2);
+  const Eigen::Vector2d n_W = Rot(robot.pose().theta(), face.n_in_O);
+  if (!robot.ApproachUntilContact(n_W, o.touch_speed_mps, o.standoff_m + 0.012)) {
+    throw ProcedureFailure("no contact with the calibration box where the camera puts its face");
+  }
+  // hold still, finger touching: average the fingertip readings and the camera frames
+  robot.Wait(0.1);
+  const double ta = robot.t();
+  Eigen::Vector2d p_sum = Eigen::Vector2d::Zero();
+  int np = 0;
+  Eigen::Vector2d last = robot.p_WF();
+  while (robot.t() < ta + o.calibration_rest_window_s + 0.12) {
+    robot.Step(Eigen::Vector2d::Zero());
+    if (robot.p_WF() != last) {
+      last = robot.p_WF();
+      p_sum += last;
+      ++np;
+    }
+  }
+  Touch out{robot.RestPose(ta, ta + o.calibration_rest_window_s),
+            np > 0 ? Eigen::Vector2d(p_sum / np) : robot.p_WF(), face};
+  robot.MoveTo(out.p_WF - o.standoff_m * n_W, o.move_speed_mps);
+  return out;
+}
+
+// gap of a touch under the calibration estimate C = X_ŴW: the fingertip centre's distance outside the face of the
+// box at C⁻¹ · Ẑ, minus the finger radius (zero for the true C)
+double TouchGap(const Touch& k, const geometry::Pose2& C, double radius_m) {
+  const Eigen::Vector2d q = (C.Inverse() * k.Z_hatW).TransformToChild(k.p_WF);
+  return -q.dot(k.face.n_in_O) - k.face.half_depth_m - radius_m;
+}
+
+}  // namespace
+
+CameraCalibration RunCameraCalibration(sim::World& world, const models::BoxParams& box,
+                                       const FingerProcedureOptions& options) {
+  box.Validate();
+  options.Validate();
+  CameraCalibration out;
+  const double t0 = world.time();
+  try {
+    Robot robot(world, options);
+    robot.Tare(0.3);
+    robot.Wait(0.2);
+    const double r = robot.radius_m();
+    const FaceFrame fx = FaceNegX(box), fy = FaceNegY(box);
+    std::vector<Touch> touches;
+    // A gentle touch moves the box by the approach speed times the detection delay (≈ 0.05 mm): the box stays put
+    // while one face is touched, so one camera pose averaged from the first touch to the last serves all three. Per
+    // touch, the camera's position noise over the lever of the touches would dominate the yaw (docs).
+    const auto touch_face = [&](const FaceFrame& f) {
+      const double s = options.calibration_touch_span_share * 2.0 * f.half_width_m;
+      const double t_first = robot.t();
+      for (const double u : {-s, 0.0, s}) touches.push_back(DoTouch(robot, f, u, options));
+      const geometry::Pose2 Z = robot.RestPose(t_first, robot.t());
+      for (std::size_t k = touches.size() - 3; k < touches.size(); ++k) touches[k].Z_hatW = Z;
+    };
+    touch_face(fx);
+    {  // around the corner to face −y, as in the centre-of-pressure procedure
+      const double clear = 0.03;
+      const geometry::Pose2 X = robot.pose();
+      const Eigen::Vector2d p_O = X.TransformToChild(robot.p_WF());
+      robot.MoveTo(X * Eigen::Vector2d(-fx.half_depth_m - r - clear, p_O.y()), options.move_speed_mps);
+      robot.MoveTo(X * Eigen::Vector2d(-fx.half_depth_m - r - clear, -fy.half_depth_m - r - clear),
+                   options.move_speed_mps);
+      robot.MoveTo(X * Eigen::Vector2d(0.0, -fy.half_depth_m - r - clear), options.move_speed_mps);
+    }
+    touch_face(fy);
+    // Gauss–Newton on (t_x, t_y, φ), from C = I; the gaps are nearly linear in the small C
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    const auto pose = [](const Eigen::Vector3d& v) { return geometry::Pose2(v.x(), v.y(), v.z()); };
+    const int n = static_cast<int>(touches.size());
+    Eigen::VectorXd g(n);
+    for (int it = 0; it < 8; ++it) {
+      Eigen::MatrixXd J(n, 3);
+      for (int k = 0; k < n; ++k) {
+        g(k) = TouchGap(touches[static_cast<std::size_t>(k)], pose(c), r);
+        for (int j = 0; j < 3; ++j) {
+          const double h = 1e-6;  // [m] or [rad]
+          Eigen::Vector3d cp = c, cm = c;
+          cp(j) += h;
+          cm(j) -= h;
+          J(k, j) = (TouchGap(touches[static_cast<std::size_t>(k)], pose(cp), r) -
+                     TouchGap(touches[static_cast<std::size_t>(k)], pose(cm), r)) /
+                    (2.0 * h);
+        }
+      }
+      const Eigen::Vector3d step = J.colPivHouseholderQr().solve(-g);
+      c += step;
+      if (step.norm() < 1e-12) break;
+    }
+    for (int k = 0; k < n; ++k) g(k) = TouchGap(touches[static_cast<std::size_t>(k)], pose(c), r);
+    out.X_hatW_W = pose(c);
+    out.X_WO_box = out.X_hatW_W.Inverse() * touches.back().Z_hatW;
+    out.touches = n;
+    out.rms_residual_m = std::sqrt(g.squaredNorm() / n);
+    out.ok = c.allFinite();
+    if (!out.ok) out.status = "non-finite calibration";
+  } catch (const ProcedureFailure& e) {
+    out.status = e.what();
+  }
+  out.duration_s = world.time() - t0;
+  return out;
+}
+
+models::BoxParams CameraCalibrationBox() {
+  models::BoxParams b;
+  b.name = "calibration-box";
+  b.dimensions_m = {0.10, 0.10, 0.10};
+  b.mass_kg = 0.5;
+  b.mu_table = {0.298, 0.269};
+  b.mu_finger = {0.693, 0.567};
+  b.Validate();
+  return b;
+}
+
+CameraCalibration CalibrateCamera(const FingerProcedureOptions& options, const geometry::Pose2& X_WO) {
+  const models::BoxParams box = CameraCalibrationBox();
+  sim::World world(MakeCameraCalibrationScenario(box, X_WO, options, options.seed));
+  return RunCameraCalibration(world, box, options);
 }
 
 FingerFrictionEstimates MeasureFingerFriction(const models::BoxParams& believed, const models::BoxParams& truth,

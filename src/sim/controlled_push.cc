@@ -100,6 +100,8 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     task_params.filter.camera_yaw_std_rad = 1e-5;
     task_params.filter.bias_prior_std_m = 1e-5;
     task_params.filter.yaw_bias_prior_std_rad = 1e-5;
+    // … and a measured calibration has nothing to correct: the ideal camera has no calibration error
+    task_params.camera_calibration = geometry::Pose2();
   }
   // the camera reports the truth's frame O_t (the box, when its centre of pressure is hidden); the controller's
   // model has its O_b at the believed centre of pressure: camera poses and the goal are re-expressed in O_b,

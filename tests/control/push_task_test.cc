@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -114,6 +115,57 @@ TEST(PushTask, StopsWhenTheObjectIsLeavingTheGoal) {
   EXPECT_GT(distance_m - closest_m, params.leaving_margin_m - 0.002);
   EXPECT_LT(distance_m - closest_m, params.leaving_margin_m + 0.01);
   EXPECT_LT(k * dt, 20.0);
+}
+
+}  // namespace
+}  // namespace oms::control
+
+namespace oms::control {
+namespace {
+
+// A still object seen by a camera whose frames read X_ŴW · X_WO (noise-free): with the calibration measured, every
+// estimator starts from the true pose; without it, from the miscalibrated one, ≈ 4 mm off here.
+TEST(PushTask, CorrectsEveryFrameByTheMeasuredCameraCalibration) {
+  const models::BoxModel model(models::ResolveObject("ice-tea"));
+  const geometry::Pose2 X_WO(0.8, -0.3, 0.4), X_WG(0.5, -0.2, 0.4);
+  const geometry::Pose2 X_hatW_W(0.0015, -0.001, 0.3 * 0.017453292519943295);
+  const geometry::Pose2 Z = X_hatW_W * X_WO;  // what the camera reads
+  for (const PoseEstimator estimator : {PoseEstimator::kFilter, PoseEstimator::kTracker, PoseEstimator::kCamera}) {
+    for (const bool calibrated : {false, true}) {
+      PushTaskParams params;
+      params.estimator = estimator;
+      if (calibrated) UseCameraCalibration(params, X_hatW_W, 5e-4, 0.05 * 0.017453292519943295);
+      PushTask task(model, X_WG, params);
+      sim::FingerReading finger;
+      finger.p_WF = Eigen::Vector3d(0.6, -0.3, 0.02);
+      sim::ForceReading force;
+      task.Update(0.0, force, finger, sim::CameraReading{0.0, 0.0, 0, Z});
+      ASSERT_TRUE(task.estimate_ready());
+      const double error_m = (task.estimate().translation() - X_WO.translation()).norm();
+      const double error_rad = std::abs(geometry::WrapAngle(task.estimate().theta() - X_WO.theta()));
+      if (calibrated) {
+        EXPECT_LT(error_m, 1e-9) << ToString(estimator);
+        EXPECT_LT(error_rad, 1e-9) << ToString(estimator);
+      } else {
+        EXPECT_GT(error_m, 3e-3) << ToString(estimator);
+        EXPECT_NEAR(error_rad, 0.3 * 0.017453292519943295, 1e-9) << ToString(estimator);
+      }
+    }
+  }
+}
+
+TEST(PushTask, UseCameraCalibrationSetsThePriorsAndRejectsBadInput) {
+  PushTaskParams params;
+  UseCameraCalibration(params, geometry::Pose2(0.001, 0.002, 0.003), 4e-4, 1e-3);
+  EXPECT_DOUBLE_EQ(params.camera_calibration.y(), 0.002);
+  EXPECT_DOUBLE_EQ(params.filter.bias_prior_std_m, 4e-4);
+  EXPECT_DOUBLE_EQ(params.filter.yaw_bias_prior_std_rad, 1e-3);
+  EXPECT_DOUBLE_EQ(params.tracker.bias_prior_std_m, 4e-4);
+  EXPECT_DOUBLE_EQ(params.tracker.yaw_bias_prior_std_rad, 1e-3);
+  EXPECT_THROW(UseCameraCalibration(params, geometry::Pose2(std::nan(""), 0.0, 0.0), 4e-4, 1e-3),
+               std::invalid_argument);
+  EXPECT_THROW(UseCameraCalibration(params, geometry::Pose2(), 0.0, 1e-3), std::invalid_argument);
+  EXPECT_THROW(UseCameraCalibration(params, geometry::Pose2(), 4e-4, std::nan("")), std::invalid_argument);
 }
 
 }  // namespace

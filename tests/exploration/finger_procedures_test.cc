@@ -1,5 +1,6 @@
 #include "oms/exploration/finger_procedures.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
@@ -9,9 +10,12 @@
 
 #include "oms/models/object_catalog.h"
 #include "oms/sim/random.h"
+#include "oms/sim/sensors.h"
 
 namespace oms::exploration {
 namespace {
+
+constexpr double kDegToRad = 0.017453292519943295;
 
 models::BoxParams Catalog(const char* name) { return *models::FindCatalogObject(name); }
 
@@ -161,6 +165,101 @@ TEST(MeasureFingerFriction, TwoRepetitionsSummarized) {
   EXPECT_NE(e.mu_kinetic.samples[0], e.mu_kinetic.samples[1]);  // fresh worlds, different noise
   EXPECT_NEAR(e.mu_static.value, truth.mu_finger.mu_static, 0.06 * truth.mu_finger.mu_static);
   EXPECT_NEAR(e.mu_kinetic.value, truth.mu_finger.mu_kinetic, 0.02 * truth.mu_finger.mu_kinetic);
+}
+
+// what a frame corrected by the calibration `measured` still reads wrong, for a camera whose true error is `truth`:
+// the residual transform R = X̂⁻¹ X (a corrected frame reads R · X_WO)
+geometry::Pose2 Residual(const geometry::Pose2& measured, const geometry::Pose2& truth) {
+  return measured.Inverse() * truth;
+}
+
+double WorkspaceMax(const geometry::Pose2& R) {
+  double worst = 0.0;
+  for (const double x : {0.2, 1.3}) {
+    for (const double y : {-0.8, 0.3}) {
+      const Eigen::Vector2d p(x, y);
+      worst = std::max(worst, (R * p - p).norm());
+    }
+  }
+  return worst;
+}
+
+TEST(CameraCalibration, TouchesRecoverTheDefaultCameraError) {
+  // the default camera error is 0.3° about W's origin plus (1.5, −1) mm: ≈ 4 mm at the workspace; the touches
+  // leave a tenth of a millimetre at the box and under a millimetre anywhere the benchmark pushes
+  const geometry::Pose2 truth = sim::CameraParams{}.calibration_offset;
+  FingerProcedureOptions o;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    o.seed = seed;
+    const CameraCalibration c = CalibrateCamera(o);
+    ASSERT_TRUE(c.ok) << c.status;
+    EXPECT_EQ(c.touches, 6);
+    const geometry::Pose2 R = Residual(c.X_hatW_W, truth);
+    EXPECT_LT((R * c.X_WO_box.translation() - c.X_WO_box.translation()).norm(), 3e-4) << "seed " << seed;
+    EXPECT_LT(std::abs(R.theta()), 0.06 * kDegToRad) << "seed " << seed;
+    EXPECT_LT(WorkspaceMax(R), 1e-3) << "seed " << seed;
+    EXPECT_LT(c.rms_residual_m, 3e-4);
+    EXPECT_NEAR(c.X_WO_box.x(), kCameraCalibrationPose_W.x(), 5e-4);
+    EXPECT_NEAR(c.X_WO_box.y(), kCameraCalibrationPose_W.y(), 5e-4);
+  }
+}
+
+TEST(CameraCalibration, FindsAnErrorItWasNotToldAbout) {
+  // another camera error, another place: the procedure reads only the world's readings
+  const models::BoxParams box = CameraCalibrationBox();
+  const geometry::Pose2 X_WO(0.9, -0.4, 0.5);
+  FingerProcedureOptions o;
+  sim::Scenario s = MakeCameraCalibrationScenario(box, X_WO, o, 11);
+  s.camera.calibration_offset = geometry::Pose2(-0.003, 0.002, -0.6 * kDegToRad);
+  sim::World world(s);
+  const CameraCalibration c = RunCameraCalibration(world, box, o);
+  ASSERT_TRUE(c.ok) << c.status;
+  const geometry::Pose2 R = Residual(c.X_hatW_W, s.camera.calibration_offset);
+  EXPECT_LT((R * X_WO.translation() - X_WO.translation()).norm(), 3e-4);
+  EXPECT_LT(std::abs(R.theta()), 0.06 * kDegToRad);
+  // uncorrected, the frames there were off by the whole error
+  EXPECT_GT((s.camera.calibration_offset * X_WO.translation() - X_WO.translation()).norm(), 6e-3);
+}
+
+TEST(CameraCalibration, WithIdealSensorsOnlyTheTouchesOwnNudgeRemains) {
+  const models::BoxParams box = CameraCalibrationBox();
+  FingerProcedureOptions o;
+  sim::Scenario s = MakeCameraCalibrationScenario(box, kCameraCalibrationPose_W, o, 5);
+  s.camera.xy_std_m = 0.0;
+  s.camera.yaw_std_rad = 0.0;
+  s.camera.outlier_probability = 0.0;
+  s.finger_sensor.position_std_m = 0.0;
+  sim::World world(s);
+  const CameraCalibration c = RunCameraCalibration(world, box, o);
+  ASSERT_TRUE(c.ok) << c.status;
+  const geometry::Pose2 R = Residual(c.X_hatW_W, s.camera.calibration_offset);
+  // each touch moves the box by the approach speed times the detection delay: ≈ 0.1 mm in all
+  EXPECT_LT((R * kCameraCalibrationPose_W.translation() - kCameraCalibrationPose_W.translation()).norm(), 1.5e-4);
+  EXPECT_LT(std::abs(R.theta()), 0.02 * kDegToRad);
+  EXPECT_LT(c.rms_residual_m, 1.5e-4);
+}
+
+TEST(CameraCalibration, NoBoxWhereTheCameraSaysIsAStatusNotACrash) {
+  // the camera is 5 cm off: the finger finds no face where it expects one
+  const models::BoxParams box = CameraCalibrationBox();
+  FingerProcedureOptions o;
+  sim::Scenario s = MakeCameraCalibrationScenario(box, kCameraCalibrationPose_W, o, 3);
+  s.camera.calibration_offset = geometry::Pose2(-0.05, 0.0, 0.0);
+  sim::World world(s);
+  const CameraCalibration c = RunCameraCalibration(world, box, o);
+  EXPECT_FALSE(c.ok);
+  EXPECT_NE(c.status.find("no contact"), std::string::npos) << c.status;
+}
+
+TEST(CameraCalibration, BadOptionsThrow) {
+  FingerProcedureOptions o;
+  o.touch_speed_mps = 0.0;
+  ExpectThrowsWith([&] { CalibrateCamera(o); }, "touch_speed_mps must be > 0, got 0");
+  o = FingerProcedureOptions{};
+  o.calibration_touch_span_share = 0.6;
+  ExpectThrowsWith([&] { CalibrateCamera(o); }, "calibration_touch_span_share");
+  ExpectThrowsWith([&] { CalibrateCamera(FingerProcedureOptions{}, geometry::Pose2(std::nan(""), 0.0, 0.0)); },
+                   "pose must be finite");
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "oms/control/push_task.h"
+#include "oms/exploration/finger_procedures.h"
 #include "oms/models/object_catalog.h"
 #include "oms/sim/scenario.h"
 
@@ -126,6 +128,34 @@ TEST(ControlledPush, PrefersPassingCandidatesWithCurvatureInReserve) {
   EXPECT_EQ(in_reserve.feasibility.candidates_tried, by_error.feasibility.candidates_tried);
   q.plan_saturation_weight = std::nan("");
   EXPECT_THROW(RunControlledPush(q), std::invalid_argument);
+}
+
+// Bench trial 175 of `oms bench control --object ice-tea --world exact` (±20 % mismatch). Uncorrected, the camera's
+// default calibration error (≈ 4 mm here) is confounded during the push with the pushed face's size error, and the
+// law stops with its estimate near the goal and the box 5.3 mm from it. With the camera calibrated by touch first
+// (the calibration box, its size known) the box is reached.
+TEST(ControlledPush, ACameraCalibratedByTouchRemovesThePositionBias) {
+  const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
+  ControlledPushRequest q =
+      Request("ice-tea", Pose2(0.7761049956479666, -0.25349116371597447, -114.7782279203106 * kDeg),
+              Pose2(0.5655754091749503, -0.20646759954297886, -99.19465422640417 * kDeg), TruthKind::kExact);
+  q.seed = 1000178;
+  q.believed = PerturbParams(truth, 0.2, q.seed);
+  q.believed_uncertainty = 0.2;
+  const ControlledPushResult uncalibrated = RunControlledPush(q);
+  EXPECT_FALSE(uncalibrated.declined);
+  EXPECT_FALSE(uncalibrated.reached);
+  EXPECT_GT(uncalibrated.final_error_m, 0.005);
+  EXPECT_LT(uncalibrated.final_error_rad, 1.0 * kDeg);  // only the position is off
+  exploration::FingerProcedureOptions o;
+  o.world = TruthKind::kExact;
+  const exploration::CameraCalibration c = exploration::CalibrateCamera(o);
+  ASSERT_TRUE(c.ok) << c.status;
+  control::UseCameraCalibration(q.task, c.X_hatW_W, 5e-4, 0.05 * kDeg);
+  const ControlledPushResult calibrated = RunControlledPush(q);
+  EXPECT_TRUE(calibrated.reached) << calibrated.end_reason << " " << calibrated.final_error_m << " m";
+  EXPECT_LT(calibrated.final_error_m, 0.001);
+  EXPECT_LT(calibrated.final_error_rad, 0.5 * kDeg);
 }
 
 // Two strong pokes (10 mm, 10 degrees) mid-push (bench trial 10 of `oms bench control --object ice-tea --pokes 2`,

@@ -113,6 +113,10 @@ struct PushTaskParams {
   /// The estimate the law runs on; all three run on the same readings, this decides which one the law reads.
   PoseEstimator estimator = PoseEstimator::kFilter;
   prediction::PoseFilterParams filter;
+  /// The camera's extrinsic calibration error as measured (X̂_ŴW, e.g. exploration::RunCameraCalibration): every
+  /// frame is corrected by its inverse before any estimator sees it. Identity: no correction (the estimators'
+  /// priors then cover the whole error). UseCameraCalibration sets it with the priors.
+  geometry::Pose2 camera_calibration;
   double finger_radius_m = 0.01;      ///< the robot's fingertip radius [m]
   double standoff_m = 0.02;           ///< pre-contact point: this far from the face along its normal [m]
   double travel_speed_mps = 0.08;     ///< to the pre-contact point [m/s]
@@ -149,6 +153,12 @@ struct PushTaskParams {
   /// that only re-centre a leaning push line.
   std::function<std::optional<FaceChoice>(const geometry::Pose2& X_WO, int edge)> choose_on_face;
 };
+
+/// Corrects the task's camera frames by the measured calibration X̂_ŴW and shrinks the tracker's and the filter's
+/// priors on the calibration error to what is left of it: residual_std_m per axis [m] and residual_std_rad [rad].
+/// @throws std::invalid_argument unless the pose is finite and both stds are finite and > 0.
+void UseCameraCalibration(PushTaskParams& params, const geometry::Pose2& X_hatW_W, double residual_std_m,
+                          double residual_std_rad);
 
 /// The whole push as a robot runs it — wait for the camera, go to the pre-contact point, approach until the force
 /// sensor says touch, push with the law, stop, retreat — from sensor readings only. Call Update at every robot
@@ -210,6 +220,7 @@ class PushTask {
   PoseTracker tracker_;
   prediction::PoseFilter filter_;
   prediction::CameraPredictor camera_;
+  geometry::Pose2 X_WWhat_;  // inverse of params_.camera_calibration: corrects every frame
   Eigen::Vector3d force_N_ = Eigen::Vector3d::Zero();  // last force reading, tare removed
   bool EstimatorReady() const {
     return params_.estimator == PoseEstimator::kFilter   ? filter_.initialized()

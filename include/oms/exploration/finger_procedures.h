@@ -1,9 +1,11 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "oms/exploration/estimate.h"
+#include "oms/geometry/pose2.h"
 #include "oms/models/box_params.h"
 #include "oms/sim/scenario.h"
 #include "oms/sim/world.h"
@@ -33,6 +35,11 @@ struct FingerProcedureOptions {
   double fine_half_span_m = 0.004;     ///< the fine pokes spread over ±this around that zero [m]
   double poke_speed_mps = 0.008;       ///< fingertip speed during a poke [m/s]
   double rest_window_s = 1.0;          ///< camera frames averaged at rest before and after a poke [s]
+  // camera calibration (touches of a box of known size)
+  double touch_speed_mps = 0.003;      ///< approach speed of a calibration touch: the box moves ≈ this × the
+                                       ///< detection delay once touched [m/s]
+  double calibration_rest_window_s = 2.0;  ///< camera frames and fingertip readings averaged per touch [s]
+  double calibration_touch_span_share = 0.35;  ///< touches at the face centre and ±this × the face width from it
 
   /// @throws std::invalid_argument naming the first bad field and its value.
   void Validate() const;
@@ -68,6 +75,49 @@ struct CopOffsetTrial {
   int pokes = 0;                                   ///< pokes made on both faces
   Eigen::Vector2d camera_offset_W = Eigen::Vector2d::Zero();  ///< camera-to-finger translation found by touch [m]
 };
+
+/// The camera's extrinsic calibration error measured by touch (method "touch"; docs/exploration_finger.md, "Camera
+/// calibration"). A frame reads X_ŴW · X_WO (sim::CameraParams::calibration_offset); correcting every frame by the
+/// inverse of the estimate leaves the residual X̂_ŴW⁻¹ · X_ŴW.
+struct CameraCalibration {
+  bool ok = false;
+  std::string status;                 ///< why the procedure failed (empty when ok)
+  geometry::Pose2 X_hatW_W;           ///< the estimate of X_ŴW (translation [m, W], rotation [rad] about W's origin)
+  geometry::Pose2 X_WO_box;           ///< where the box was, as the corrected camera sees it [m, rad]
+  int touches = 0;                    ///< touches fitted
+  double rms_residual_m = 0.0;        ///< RMS of the touches' gaps after the fit [m]
+  double duration_s = 0.0;            ///< simulated time the procedure took [s]
+};
+
+/// The world a camera calibration runs in: `box` (a calibration box of known size: the procedure believes its
+/// dimensions exactly; com_offset ignored) at rest at X_WO, the finger 2 cm in front of its −x face at
+/// options.finger_height_m, the simulator's default sensors (their calibration error included) and the given seed.
+/// @throws std::invalid_argument if box or options are invalid.
+sim::Scenario MakeCameraCalibrationScenario(const models::BoxParams& box, const geometry::Pose2& X_WO,
+                                            const FingerProcedureOptions& options, std::uint64_t seed);
+
+/// Runs the camera calibration in `world` from its readings only: three gentle touches (approach at
+/// touch_speed_mps until the force sensor says contact, then hold) on face −x of the box, at its centre and
+/// ±calibration_touch_span_share × its width, then around the corner three on face −y. At each touch the fingertip
+/// centre (proprioception, true W) lies one finger radius outside the real face, and the camera's rest pose
+/// (averaged over calibration_rest_window_s) says where it believes that face is. The three unknowns of X_ŴW
+/// (t_x, t_y, φ) are the least-squares fit of the six gaps (Gauss–Newton). Only the box's dimensions are believed;
+/// the world's truth is not read.
+CameraCalibration RunCameraCalibration(sim::World& world, const models::BoxParams& box,
+                                       const FingerProcedureOptions& options);
+
+/// The robot's calibration box: 0.10 × 0.10 × 0.10 m, 0.5 kg, the ice tea box's frictions; its size is known
+/// exactly (it is what the camera calibration believes), unlike the objects it pushes.
+models::BoxParams CameraCalibrationBox();
+
+/// Where the simulator's camera is calibrated by default: the centre of the control benchmark's workspace, (0.75,
+/// −0.25) m in W, yaw 0 [m, rad].
+inline const geometry::Pose2 kCameraCalibrationPose_W{0.75, -0.25, 0.0};
+
+/// The camera calibration as the command line runs it: CameraCalibrationBox() at X_WO in a world of options.world
+/// with the simulator's default sensors, seeded with options.seed. @throws std::invalid_argument for invalid options.
+CameraCalibration CalibrateCamera(const FingerProcedureOptions& options,
+                                  const geometry::Pose2& X_WO = kCameraCalibrationPose_W);
 
 /// The world an exploration runs in: `truth` placed at rest at (0.6, 0, 0) m in W, the finger 2 cm in front of its
 /// −x face at options.finger_height_m, the simulator's default (noisy, biased, late) sensors and the given seed.
