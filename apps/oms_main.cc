@@ -18,6 +18,7 @@
 
 #include "commands.h"
 #include "oms/exploration/estimate.h"
+#include "oms/exploration/finger_procedures.h"
 #include "oms/knowledge/estimate_store.h"
 #include "oms/mechanics/exact_limit_surface.h"
 #include "oms/mechanics/limit_surface_comparison.h"
@@ -526,10 +527,66 @@ Instance ResolveInstance(const std::string& object, const BeliefOptions& b) {
   return in;
 }
 
+// --camera-calibration: "none" leaves the camera's calibration error to the estimators' priors; "touch" first has
+// the robot touch its calibration box at the workspace centre, in a world of the same kind with the simulator's
+// default sensors (those the pushes use), and corrects every frame of the push by what it measured
+// (docs/exploration_finger.md, "Camera calibration")
+struct CameraCalibrationChoice {
+  std::string method = "none";
+  oms::exploration::CameraCalibration cal;
+};
+
+// what is left of the calibration error after the touch calibration, per axis and in rotation: the priors of the
+// estimators (measured: ≤ 0.6 mm over the workspace and ≤ 0.05° in `exact`, 0.6 mm in `mujoco`)
+constexpr double kCalibrationResidualStd_m = 5e-4;
+constexpr double kCalibrationResidualStd_rad = 0.05 / kDeg;
+
+CameraCalibrationChoice CalibrateCameraFor(const std::string& method, oms::sim::TruthKind kind, std::uint64_t seed) {
+  CameraCalibrationChoice c;
+  c.method = method;
+  if (method == "none") return c;
+  if (method != "touch") throw std::invalid_argument("--camera-calibration must be none or touch, got '" + method + "'");
+  oms::exploration::FingerProcedureOptions o;
+  o.world = kind;
+  o.seed = oms::sim::StreamSeed(seed, 0x63616c6962ULL);  // "calib"
+  c.cal = oms::exploration::CalibrateCamera(o);
+  if (!c.cal.ok) throw std::runtime_error("the camera calibration by touch failed: " + c.cal.status);
+  return c;
+}
+
+void ApplyCameraCalibration(const CameraCalibrationChoice& c, oms::sim::ControlledPushRequest& q) {
+  if (c.method != "touch") return;
+  oms::control::UseCameraCalibration(q.task, c.cal.X_hatW_W, kCalibrationResidualStd_m, kCalibrationResidualStd_rad);
+}
+
+// the calibration and, from the simulator's truth (the default camera's error), what it left: at the calibration
+// box, and the largest over the workspace the control benchmark's goals span (x 0.2–1.3 m, y −0.8–0.3 m)
+json CameraCalibrationJson(const CameraCalibrationChoice& c) {
+  if (c.method != "touch") return {{"method", c.method}};
+  const oms::geometry::Pose2 X_true = oms::sim::CameraParams{}.calibration_offset;
+  const oms::geometry::Pose2 R = c.cal.X_hatW_W.Inverse() * X_true;  // a corrected frame reads R · X_WO
+  const auto residual = [&](const Eigen::Vector2d& p) { return (R * p - p).norm(); };
+  double worst = 0.0;
+  for (const double x : {0.2, 1.3}) {
+    for (const double y : {-0.8, 0.3}) worst = std::max(worst, residual(Eigen::Vector2d(x, y)));
+  }
+  return {{"method", c.method},
+          {"x_mm", 1e3 * c.cal.X_hatW_W.x()},
+          {"y_mm", 1e3 * c.cal.X_hatW_W.y()},
+          {"yaw_deg", c.cal.X_hatW_W.theta() * kDeg},
+          {"touches", c.cal.touches},
+          {"rms_gap_mm", 1e3 * c.cal.rms_residual_m},
+          {"duration_s", c.cal.duration_s},
+          {"residual_at_box_mm", 1e3 * residual(c.cal.X_WO_box.translation())},
+          {"residual_workspace_max_mm", 1e3 * worst},
+          {"residual_yaw_deg", R.theta() * kDeg}};
+}
+
 json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
                     bool arm, bool impedance, const std::string& estimator, const BeliefOptions& belief,
-                    const std::string& html, int plan_exact_checks, double plan_saturation_weight) {
+                    const std::string& html, int plan_exact_checks, double plan_saturation_weight,
+                    const std::string& camera_calibration) {
   oms::sim::ControlledPushRequest q;
   q.plan_exact_checks = plan_exact_checks;
   q.plan_saturation_weight = plan_saturation_weight;
@@ -546,6 +603,8 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   q.run_declined = force;
   q.arm = arm || impedance;
   q.arm_options.joint_impedance = impedance;
+  const CameraCalibrationChoice calibration = CalibrateCameraFor(camera_calibration, q.world, q.seed);
+  ApplyCameraCalibration(calibration, q);
   oms::sim::ControlledPushResult r;
   // the perturbation monitor watches the push alongside (its own filter; it changes nothing in the control) and
   // its alerts go to the log and the report
@@ -556,6 +615,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   });
   r = m.push;
   json j = ControlledPushJson(q, r);
+  j["camera_calibration"] = CameraCalibrationJson(calibration);
   j["html"] = report;
   json alerts = json::array();
   for (const auto& a : m.alerts) {
@@ -579,7 +639,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
 
 // a random trial of the control benchmark: start pose, and a goal 0.2–0.4 m away with a yaw within ±45° of the start
 oms::sim::ControlledPushRequest BenchTrial(const Instance& inst, oms::sim::TruthKind world, std::uint64_t seed,
-                                           int trial, double mismatch, int pokes) {
+                                           int trial, double mismatch, int pokes, bool pokes_at_progress) {
   const BoxParams& object = inst.truth;
   oms::sim::Rng rng(seed, 0x62656e6368000000ULL + static_cast<std::uint64_t>(trial));  // "bench" stream per trial
   oms::sim::ControlledPushRequest q;
@@ -602,6 +662,8 @@ oms::sim::ControlledPushRequest BenchTrial(const Instance& inst, oms::sim::Truth
     oms::sim::Perturbation p;
     p.kind = oms::sim::Perturbation::Kind::kDisplace;
     p.t_s = 6.0 + 3.0 * k;
+    // --poke-at progress: at k/(pokes + 1) of the way to the goal instead (1/3 and 2/3 for two)
+    if (pokes_at_progress) p.at_progress = static_cast<double>(k + 1) / static_cast<double>(pokes + 1);
     const double a = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
     p.d_W = 0.01 * Eigen::Vector2d(std::cos(a), std::sin(a));
     p.dyaw_rad = (rng.Uniform01() < 0.5 ? -10.0 : 10.0) / kDeg;
@@ -620,7 +682,8 @@ double Percentile(std::vector<double> v, double p) {
 
 json BenchControl(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
                   int threads, bool list_trials, int pokes, bool arm, bool impedance, const std::string& estimator,
-                  const BeliefOptions& belief, int plan_exact_checks, double plan_saturation_weight) {
+                  const BeliefOptions& belief, int plan_exact_checks, double plan_saturation_weight,
+                  const std::string& camera_calibration, const std::string& poke_at) {
   if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
   const Instance inst = ResolveInstance(object, belief);
   const BoxParams& p = inst.truth;
@@ -628,14 +691,17 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
   const std::uint64_t s = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
   std::vector<oms::sim::ControlledPushRequest> reqs;
   if (pokes < 0 || pokes > 5) throw std::invalid_argument("--pokes must be in [0, 5]");
+  // one calibration for the whole benchmark, as a robot calibrates its camera once for a session
+  const CameraCalibrationChoice calibration = CalibrateCameraFor(camera_calibration, kind, s);
   for (int i = 0; i < trials; ++i) {
-    reqs.push_back(BenchTrial(inst, kind, s, i, mismatch, pokes));
+    reqs.push_back(BenchTrial(inst, kind, s, i, mismatch, pokes, poke_at == "progress"));
     reqs.back().run_declined = true;  // push the declined ones anyway: is declining honest?
     reqs.back().arm = arm || impedance;
     reqs.back().arm_options.joint_impedance = impedance;
     reqs.back().task.estimator = oms::control::ParsePoseEstimator(estimator);
     reqs.back().plan_exact_checks = plan_exact_checks;
     reqs.back().plan_saturation_weight = plan_saturation_weight;
+    ApplyCameraCalibration(calibration, reqs.back());
   }
   std::vector<oms::sim::ControlledPushResult> res(reqs.size());
   std::vector<std::string> errors(reqs.size());
@@ -687,6 +753,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"trials", trials},
             {"mismatch", mismatch},
             {"pokes", pokes},
+            {"poke_at", poke_at},
             {"arm", arm || impedance},
             {"joint_impedance", impedance},
             {"estimator", estimator},
@@ -702,7 +769,8 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"truth_seed", belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr)},
             {"believed_sources", inst.sources},
             {"plan_exact_checks", plan_exact_checks},
-            {"plan_saturation_weight", plan_saturation_weight}};
+            {"plan_saturation_weight", plan_saturation_weight},
+            {"camera_calibration", CameraCalibrationJson(calibration)}};
   if (list_trials) j["trial_results"] = list;
   return j;
 }
@@ -868,6 +936,11 @@ int main(int argc, char** argv) {
   push->add_option("--truth-seed", push_belief.truth_seed, "with --from/--to: the simulated object is the catalog's drawn ±30 % (mass, friction) with a hidden centre-of-pressure offset, seeded (as `oms explore --seed`)")
       ->check(CLI::NonNegativeNumber);
   push->add_option("--db", push_belief.db, "with --from/--to: believe the robot's own measurements stored in this knowledge base (`oms explore --save`) over the catalog");
+  std::string push_camera_calibration = "touch";
+  push->add_option("--camera-calibration", push_camera_calibration,
+                   "with --from/--to: touch (first calibrate the camera by touching the robot's calibration box; the "
+                   "default) or none (the estimators learn the camera's calibration error during the push only)")
+      ->check(CLI::IsMember({"none", "touch"}));
   std::string push_estimator = "filter";
   push->add_option("--estimator", push_estimator, "with --from/--to: the pose estimate the law runs on: tracker (complementary filter), filter (Kalman fusion) or camera (believe each frame, predict in between)")
       ->check(CLI::IsMember({"tracker", "filter", "camera"}));
@@ -914,10 +987,20 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 100.0));
   bench->add_flag("--list", bench_list, "control: include every trial's result");
   bench->add_option("--pokes", bench_pokes, "control: strong pokes (10 mm, 10 deg) per trial, 3 s apart from 6 s (default 0)");
+  std::string bench_poke_at = "time";
+  bench->add_option("--poke-at", bench_poke_at,
+                    "control: when the pokes come: time (at 6 s, 9 s, …; the default) or progress (at 1/(K+1), "
+                    "2/(K+1), … of the way to the goal: mid-push whatever the push's timing)")
+      ->check(CLI::IsMember({"time", "progress"}));
   bool bench_arm = false;
   bench->add_flag("--arm", bench_arm, "control: push through the simulated arm");
   bool bench_impedance = false;
   bench->add_flag("--impedance", bench_impedance, "control: through the arm with joint impedance; implies --arm");
+  std::string bench_camera_calibration = "touch";
+  bench->add_option("--camera-calibration", bench_camera_calibration,
+                    "control: touch (calibrate the camera once by touching the robot's calibration box before the "
+                    "trials; the default) or none (the estimators learn it during each push only)")
+      ->check(CLI::IsMember({"none", "touch"}));
   std::string bench_estimator = "filter";
   bench->add_option("--estimator", bench_estimator, "control: the pose estimate the law runs on: tracker, filter or camera")
       ->check(CLI::IsMember({"tracker", "filter", "camera"}));
@@ -958,6 +1041,15 @@ int main(int argc, char** argv) {
   reach->add_option("--urdf", reach_urdf, "the arm's URDF (default: $OMS_ROBOT_URDF or the repository's KUKA LWR 4)");
   reach->add_flag("--json", as_json, "print one JSON object");
 
+  auto* calibrate = app.add_subcommand("calibrate-camera", "the robot calibrates the simulator's camera by touching its calibration box of known size (as --camera-calibration touch does before a push)");
+  std::string calibrate_world, calibrate_at = "0.75,-0.25,0";
+  long long calibrate_seed = -1;
+  calibrate->add_option("--world", calibrate_world, "truth backend (default exact)")
+      ->check(CLI::IsMember({"ellipsoid", "exact", "mujoco"}));
+  calibrate->add_option("--seed", calibrate_seed, "random seed of the sensors (default 1)")->check(CLI::NonNegativeNumber);
+  calibrate->add_option("--at", calibrate_at, "the calibration box's pose X,Y,YAW in W [m, m, deg] (default 0.75,-0.25,0)");
+  calibrate->add_flag("--json", as_json, "print one JSON object");
+
   auto* demo = app.add_subcommand("demo", "the main job: the box model on the built-in catalog");
   demo->add_flag("--json", as_json, "print one JSON object");
 
@@ -985,6 +1077,18 @@ int main(int argc, char** argv) {
       json list = json::array();
       for (const auto& p : oms::models::BuiltinCatalog()) list.push_back(ObjectJson(p));
       out = {{"objects", list}};
+    } else if (*calibrate) {
+      oms::exploration::FingerProcedureOptions o;
+      o.world = calibrate_world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(calibrate_world);
+      o.seed = calibrate_seed >= 0 ? static_cast<std::uint64_t>(calibrate_seed) : 1;
+      CameraCalibrationChoice c;
+      c.method = "touch";
+      c.cal = oms::exploration::CalibrateCamera(o, ParsePose(calibrate_at, "--at"));
+      if (!c.cal.ok) throw std::runtime_error("the camera calibration by touch failed: " + c.cal.status);
+      out = CameraCalibrationJson(c);
+      out["world"] = std::string(oms::sim::TruthKindName(o.world));
+      out["seed"] = o.seed;
+      out["box_pose"] = PoseJson(c.cal.X_WO_box);
     } else if (*demo) {
       out = Demo();
     } else if (*bench) {
@@ -999,7 +1103,8 @@ int main(int argc, char** argv) {
           : bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                    bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
                                                    bench_estimator, bench_belief, bench_exact_checks,
-                                                   bench_saturation_weight)
+                                                   bench_saturation_weight, bench_camera_calibration,
+                                                   bench_poke_at)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -1024,7 +1129,7 @@ int main(int argc, char** argv) {
         if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
                              push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks,
-                             push_saturation_weight);
+                             push_saturation_weight, push_camera_calibration);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

@@ -262,6 +262,7 @@ Scenario MakeControlledScenario(const ControlledPushRequest& q) {
   const Eigen::Vector2d behind_O =
       pp.p_OC - pp.n_in_O * (q.task.finger_radius_m + q.task.standoff_m + kFingerStartBehind_m);
   s.finger_start_W = q.start * behind_O;
+  s.goal = q.goal;  // perturbations at a share of the way need it
   s.Validate();
   return s;
 }

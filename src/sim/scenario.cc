@@ -172,9 +172,15 @@ class ScenarioReader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       const std::string f = "perturbations[" + std::to_string(i) + "]";
       r_.RequireMap(n[i], f);
-      r_.RejectUnknown(n[i], {"t_s", "kind", "dx_m", "dy_m", "dyaw_deg", "f_N", "duration_s"}, f + ".");
+      r_.RejectUnknown(n[i], {"t_s", "at_progress", "kind", "dx_m", "dy_m", "dyaw_deg", "f_N", "duration_s"}, f + ".");
       Perturbation p;
-      p.t_s = r_.Bounded(r_.Require(n[i], "t_s", f + "."), f + ".t_s", 0.0, 3600.0);
+      // a displacement comes at a time or at a share of the way to the goal
+      if (n[i]["at_progress"]) {
+        if (n[i]["t_s"]) r_.Fail("field '" + f + "' takes t_s or at_progress, not both");
+        p.at_progress = r_.Bounded(n[i]["at_progress"], f + ".at_progress", 0.0, 1.0);
+      } else {
+        p.t_s = r_.Bounded(r_.Require(n[i], "t_s", f + "."), f + ".t_s", 0.0, 3600.0);
+      }
       const std::string kind = r_.String(r_.Require(n[i], "kind", f + "."), f + ".kind");
       if (kind == "displace") {
         p.kind = Perturbation::Kind::kDisplace;
@@ -310,6 +316,15 @@ void Scenario::Validate() const {
   }
   if (exact.has_mu_finger) mechanics::ValidateFriction(exact.mu_finger, "exact.mu_finger");
   for (const auto& p : perturbations) {
+    if (p.at_progress) {
+      if (!(*p.at_progress > 0.0 && *p.at_progress < 1.0)) {
+        throw std::invalid_argument("a perturbation's at_progress must lie in (0, 1), got " +
+                                    internal::YamlReader::Str(*p.at_progress));
+      }
+      if (p.kind != Perturbation::Kind::kDisplace || !goal) {
+        throw std::invalid_argument("a perturbation at_progress must be a displacement in a scenario with a goal");
+      }
+    }
     if (p.t_s > duration_s) throw std::invalid_argument("a perturbation at t = " + internal::YamlReader::Str(p.t_s) +
                                                         " s is after the end of the run (duration_s)");
   }

@@ -46,7 +46,8 @@ World::World(const Scenario& scenario)
       force_sensor_(scenario_.force_sensor, scenario_.seed),
       finger_sensor_(scenario_.finger_sensor, scenario_.seed),
       camera_(scenario_.camera, scenario_.seed),
-      force_active_(scenario_.perturbations.size(), false) {
+      force_active_(scenario_.perturbations.size(), false),
+      fired_(scenario_.perturbations.size(), false) {
   truth_->Reset(scenario_.initial_pose);
 }
 
@@ -86,7 +87,16 @@ void World::SetLog(JsonlLog* log) {
 void World::ApplyPerturbations(double t_start, double t_end) {
   for (std::size_t i = 0; i < scenario_.perturbations.size(); ++i) {
     const Perturbation& p = scenario_.perturbations[i];
-    const bool starts = p.t_s >= t_start && p.t_s < t_end;
+    bool starts = p.t_s >= t_start && p.t_s < t_end;
+    if (p.at_progress) {
+      starts = false;
+      if (!fired_[i] && scenario_.goal) {
+        const Eigen::Vector2d& goal = scenario_.goal->translation();
+        const double d0 = (scenario_.initial_pose.translation() - goal).norm();
+        starts = (truth_->state().X_WO.translation() - goal).norm() <= (1.0 - *p.at_progress) * d0;
+        fired_[i] = starts;
+      }
+    }
     if (p.kind == Perturbation::Kind::kDisplace && starts) {
       const geometry::Pose2& X = truth_->state().X_WO;
       truth_->Displace(geometry::Pose2(X.translation() + p.d_W, X.theta() + p.dyaw_rad));

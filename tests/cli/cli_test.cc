@@ -1,6 +1,7 @@
 // The oms program as users script it: one JSON object on stdout with --json, one error line on stderr otherwise.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -212,6 +213,37 @@ TEST(Cli, BenchControlReportsRates) {
             0.5);
 }
 
+// --camera-calibration touch (the default): the calibration is run first and reported with what it left (the
+// simulator's truth); none reports only the method
+TEST(Cli, CameraCalibrationByTouchIsReportedWithWhatItLeft) {
+  // touch is the default
+  const json touch = Json("push ice-tea --from 0.96,-0.28,0 --to 0.7,-0.12,0 --world ellipsoid --json");
+  const json& c = touch["camera_calibration"];
+  EXPECT_EQ(c["method"], "touch");
+  EXPECT_EQ(c["touches"].get<int>(), 6);
+  // the default camera error is (1.5 mm, −1 mm, 0.3°)
+  EXPECT_NEAR(c["x_mm"].get<double>(), 1.5, 0.6);
+  EXPECT_NEAR(c["y_mm"].get<double>(), -1.0, 0.8);
+  EXPECT_NEAR(c["yaw_deg"].get<double>(), 0.3, 0.06);
+  EXPECT_LT(c["residual_at_box_mm"].get<double>(), 0.3);
+  EXPECT_LT(c["residual_workspace_max_mm"].get<double>(), 1.0);
+  EXPECT_LT(std::abs(c["residual_yaw_deg"].get<double>()), 0.06);
+  EXPECT_GT(c["duration_s"].get<double>(), 10.0);
+  EXPECT_TRUE(touch["reached"].get<bool>());
+  const json none = Json("push ice-tea --from 0.96,-0.28,0 --to 0.7,-0.12,0 --world ellipsoid --camera-calibration "
+                         "none --json");
+  EXPECT_EQ(none["camera_calibration"], json({{"method", "none"}}));
+  const json bench = Json("bench control --object coffee --trials 1 --world ellipsoid --mismatch 0 --seed 3 --json");
+  EXPECT_EQ(bench["camera_calibration"]["method"], "touch");
+  EXPECT_LT(bench["camera_calibration"]["residual_workspace_max_mm"].get<double>(), 1.0);
+  // the calibration alone, at another pose
+  const json alone = Json("calibrate-camera --at 0.9,-0.1,30 --seed 4 --json");
+  EXPECT_EQ(alone["world"], "exact");
+  EXPECT_NEAR(alone["box_pose"]["x_m"].get<double>(), 0.9, 5e-4);
+  EXPECT_NEAR(alone["box_pose"]["yaw_deg"].get<double>(), 30.0, 0.1);
+  EXPECT_LT(alone["residual_at_box_mm"].get<double>(), 0.3);
+}
+
 // sec. 5.1 executed in MuJoCo: the planned height, and what the box did
 TEST(Cli, SlideAndToppleReportWhatTheBoxDid) {
   const json slide = Json("slide ice-tea --distance 0.05 --json");
@@ -281,6 +313,10 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"bench control --object ice-tea --trials 2 --plan-saturation-weight -1 --json", 2, "--plan-saturation-weight"},
       {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --plan-saturation-weight nan --json", 1,
        "plan_saturation_weight must be finite"},
+      {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --camera-calibration laser --json", 2, "--camera-calibration"},
+      {"bench control --object ice-tea --trials 2 --camera-calibration 1 --json", 2, "--camera-calibration"},
+      {"calibrate-camera --at 1,x,0 --json", 1, "--at: expected X,Y,YAW"},
+      {"calibrate-camera --world table --json", 2, "--world"},
       {"slide ice-tea --distance -1 --json", 1, "distance"},
       {"slide ice-tea --json", 2, "--distance"},
       {"topple ice-tea --world exact --json", 1, "needs the 'mujoco' world"},

@@ -109,6 +109,40 @@ TEST(World, ADisplacementOnTheStepGridIsAppliedOnce) {
   EXPECT_NEAR(r.final_pose.x(), 0.6 + 900 * 1e-5, 1e-12);
 }
 
+// "mid-push" whatever the push's timing: a displacement at a share of the way to the goal comes at the first step at
+// which the object is that much closer to it, and once
+TEST(World, ADisplacementAtProgressComesWhenThatShareOfTheWayIsCovered) {
+  Scenario s = Example("push_ellipsoid");  // the box at x = 0.6 m, the finger 5 mm behind its −x face
+  s.goal = geometry::Pose2(0.80, 0.0, 0.0);
+  Perturbation p;
+  p.at_progress = 0.5;
+  p.d_W = {0.0, 0.01};
+  s.perturbations = {p};
+  World w(s);
+  int jumps = 0;
+  double x_at_jump = 0.0;
+  for (int k = 0; k < 20000 && w.truth().X_WO.x() < 0.76; ++k) {
+    const double y_before = w.truth().X_WO.y();
+    w.Step(Eigen::Vector3d(0.02, 0.0, 0.0));
+    if (std::abs(w.truth().X_WO.y() - y_before) > 0.005) {
+      ++jumps;
+      x_at_jump = w.truth().X_WO.x();
+    }
+  }
+  EXPECT_EQ(jumps, 1);
+  EXPECT_NEAR(x_at_jump, 0.70, 1e-4);  // 0.1 m from the goal: half of the 0.2 m
+  // a timed one would need a time; a progress one needs a goal and a displacement, in (0, 1)
+  Scenario bad = s;
+  bad.goal.reset();
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  bad = s;
+  bad.perturbations[0].at_progress = 1.0;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  bad = s;
+  bad.perturbations[0].kind = Perturbation::Kind::kForce;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+}
+
 TEST(World, ControlledScenarioCannotRunScripted) {
   Scenario s = Example("push_ellipsoid");
   s.waypoints.clear();

@@ -34,6 +34,10 @@ struct Perturbation {
   enum class Kind { kDisplace, kForce };
   Kind kind = Kind::kDisplace;
   double t_s = 0.0;
+  /// kDisplace only, when set (in (0, 1)): instead of at t_s, the jump comes at the first step at which the object
+  /// has covered this share of its way to the scenario's goal, |p − p_goal| ≤ (1 − share) |p₀ − p_goal| (p₀ its
+  /// initial position): "mid-push" whatever the push's timing. Needs a goal; at most once.
+  std::optional<double> at_progress;
   /// kDisplace: the object jumps by (dx, dy) [m] in W and turns by dyaw [rad].
   Eigen::Vector2d d_W = Eigen::Vector2d::Zero();
   double dyaw_rad = 0.0;

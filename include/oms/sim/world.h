@@ -65,6 +65,7 @@ class World {
   std::int64_t step_ = 0;
   JsonlLog* log_ = nullptr;
   std::vector<bool> force_active_;  // per perturbation: force currently applied
+  std::vector<bool> fired_;         // per perturbation at_progress: applied already
 };
 
 /// Outcome of a scripted run (metrics read from the truth).
