@@ -146,6 +146,23 @@ class Robot {
     return false;
   }
 
+  // holds still until time end_s and returns the mean of the fingertip readings that arrived meanwhile (the last
+  // one if none did)
+  Eigen::Vector2d HoldAndAverageFingertipUntil(double end_s) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int n = 0;
+    Eigen::Vector2d last = p_WF_;
+    while (t() < end_s) {
+      Step(Eigen::Vector2d::Zero());
+      if (p_WF_ != last) {
+        last = p_WF_;
+        sum += last;
+        ++n;
+      }
+    }
+    return n > 0 ? Eigen::Vector2d(sum / n) : p_WF_;
+  }
+
   // object pose at rest: the median of the accepted frames captured in [t0, t1]
   geometry::Pose2 RestPose(double t0, double t1) const {
     std::vector<double> x, y, th;
@@ -252,6 +269,17 @@ FaceFrame FaceNegY(const models::BoxParams& b) {
 Eigen::Vector2d StandoffPoint_W(const geometry::Pose2& X_WO, const FaceFrame& face, double u, double clearance_m) {
   const Eigen::Vector2d p_O = -(face.half_depth_m + clearance_m) * face.n_in_O + u * face.t_O;
   return X_WO * p_O;
+}
+
+// from in front of face −x around the corner to in front of face −y, 3 cm clear of the believed box: back off,
+// sideways past the corner, in front of the face
+void GoRoundToFaceNegY(Robot& robot, const FaceFrame& fx, const FaceFrame& fy, double speed_mps) {
+  const double r = robot.radius_m(), clear = 0.03;
+  const geometry::Pose2 X = robot.pose();
+  const Eigen::Vector2d p_O = X.TransformToChild(robot.p_WF());
+  robot.MoveTo(X * Eigen::Vector2d(-fx.half_depth_m - r - clear, p_O.y()), speed_mps);
+  robot.MoveTo(X * Eigen::Vector2d(-fx.half_depth_m - r - clear, -fy.half_depth_m - r - clear), speed_mps);
+  robot.MoveTo(X * Eigen::Vector2d(0.0, -fy.half_depth_m - r - clear), speed_mps);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -445,19 +473,8 @@ Poke DoPoke(Robot& robot, const FaceFrame& face, double u, double depth_m, const
   robot.Wait(0.2);
   // at rest, finger still touching: pose and fingertip
   ta = robot.t();
-  Eigen::Vector2d p_sum = Eigen::Vector2d::Zero();
-  int np = 0;
-  Eigen::Vector2d last = robot.p_WF();
-  while (robot.t() < ta + o.rest_window_s + 0.12) {
-    robot.Step(Eigen::Vector2d::Zero());
-    if (robot.p_WF() != last) {
-      last = robot.p_WF();
-      p_sum += last;
-      ++np;
-    }
-  }
+  const Eigen::Vector2d p_WF = robot.HoldAndAverageFingertipUntil(ta + o.rest_window_s + 0.12);
   const geometry::Pose2 after = robot.RestPose(ta, ta + o.rest_window_s);
-  const Eigen::Vector2d p_WF = np > 0 ? Eigen::Vector2d(p_sum / np) : robot.p_WF();
   // back off along the normal
   robot.MoveTo(p_WF - o.standoff_m * Rot(after.theta(), face.n_in_O), o.move_speed_mps);
   const Eigen::Vector2d q = after.TransformToChild(p_WF);
@@ -620,19 +637,9 @@ CopOffsetTrial RunCopOffsetTrial(sim::World& world, const models::BoxParams& bel
     Robot robot(world, options);
     robot.Tare(0.3);
     robot.Wait(0.2);
-    const double r = robot.radius_m();
     const FaceFrame fx = FaceNegX(believed), fy = FaceNegY(believed);
     const auto [px, zero_x] = PokeFace(robot, fx, options);
-    // around the corner to face −y: back off, sideways past the corner, in front of the face
-    const double clear = 0.03;
-    {
-      const geometry::Pose2 X = robot.pose();
-      const Eigen::Vector2d p_O = X.TransformToChild(robot.p_WF());
-      robot.MoveTo(X * Eigen::Vector2d(-fx.half_depth_m - r - clear, p_O.y()), options.move_speed_mps);
-      robot.MoveTo(X * Eigen::Vector2d(-fx.half_depth_m - r - clear, -fy.half_depth_m - r - clear),
-                   options.move_speed_mps);
-      robot.MoveTo(X * Eigen::Vector2d(0.0, -fy.half_depth_m - r - clear), options.move_speed_mps);
-    }
+    GoRoundToFaceNegY(robot, fx, fy, options.move_speed_mps);
     const auto [py, zero_y] = PokeFace(robot, fy, options);
     // the camera's translation error c (true = camera + c): each poke at rest gives (R n_in)·c
     Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
@@ -705,19 +712,8 @@ Touch DoTouch(Robot& robot, const FaceFrame& face, double u, const FingerProcedu
   // hold still, finger touching: average the fingertip readings and the camera frames
   robot.Wait(0.1);
   const double ta = robot.t();
-  Eigen::Vector2d p_sum = Eigen::Vector2d::Zero();
-  int np = 0;
-  Eigen::Vector2d last = robot.p_WF();
-  while (robot.t() < ta + o.calibration_rest_window_s + 0.12) {
-    robot.Step(Eigen::Vector2d::Zero());
-    if (robot.p_WF() != last) {
-      last = robot.p_WF();
-      p_sum += last;
-      ++np;
-    }
-  }
-  Touch out{robot.RestPose(ta, ta + o.calibration_rest_window_s),
-            np > 0 ? Eigen::Vector2d(p_sum / np) : robot.p_WF(), face};
+  const Eigen::Vector2d p_WF = robot.HoldAndAverageFingertipUntil(ta + o.calibration_rest_window_s + 0.12);
+  Touch out{robot.RestPose(ta, ta + o.calibration_rest_window_s), p_WF, face};
   robot.MoveTo(out.p_WF - o.standoff_m * n_W, o.move_speed_mps);
   return out;
 }
@@ -755,15 +751,7 @@ CameraCalibration RunCameraCalibration(sim::World& world, const models::BoxParam
       for (std::size_t k = touches.size() - 3; k < touches.size(); ++k) touches[k].Z_hatW = Z;
     };
     touch_face(fx);
-    {  // around the corner to face −y, as in the centre-of-pressure procedure
-      const double clear = 0.03;
-      const geometry::Pose2 X = robot.pose();
-      const Eigen::Vector2d p_O = X.TransformToChild(robot.p_WF());
-      robot.MoveTo(X * Eigen::Vector2d(-fx.half_depth_m - r - clear, p_O.y()), options.move_speed_mps);
-      robot.MoveTo(X * Eigen::Vector2d(-fx.half_depth_m - r - clear, -fy.half_depth_m - r - clear),
-                   options.move_speed_mps);
-      robot.MoveTo(X * Eigen::Vector2d(0.0, -fy.half_depth_m - r - clear), options.move_speed_mps);
-    }
+    GoRoundToFaceNegY(robot, fx, fy, options.move_speed_mps);
     touch_face(fy);
     // Gauss–Newton on (t_x, t_y, φ), from C = I; the gaps are nearly linear in the small C
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
