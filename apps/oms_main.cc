@@ -537,7 +537,8 @@ struct CameraCalibrationChoice {
 };
 
 // what is left of the calibration error after the touch calibration, per axis and in rotation: the priors of the
-// estimators (measured: ≤ 0.6 mm over the workspace and ≤ 0.05° in `exact`, 0.6 mm in `mujoco`)
+// estimators, a 1-σ size, not tuned (measured in `exact`: 0.1–0.2 mm at the box, ≤ 0.81 mm at the workspace's far
+// corners, ≤ 0.04°; in `mujoco` 0.68 mm at the box: docs/exploration_finger.md, section 3)
 constexpr double kCalibrationResidualStd_m = 5e-4;
 constexpr double kCalibrationResidualStd_rad = 0.05 / kDeg;
 
