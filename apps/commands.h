@@ -10,6 +10,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "oms/geometry/pose2.h"
+
 namespace oms::cli {
 
 /// Runs the parsed subcommand and returns its report.
@@ -35,5 +37,24 @@ inline bool RegisterCommand(CommandFactory factory) {
 /// model_error, false_alarm: NaN keeps the filter's / the monitor's default.
 nlohmann::json BenchMonitor(const std::string& object, int trials, long long seed, int threads, double mismatch,
                             int perturbations, double model_error, double false_alarm);
+
+/// A controlled push as `oms push OBJECT --from --to` runs it with its defaults otherwise (apps/oms_main.cc).
+struct PushRequest {
+  std::string object;                        ///< catalog name or YAML file
+  std::string from, to;                      ///< poses "X,Y,YAW" in W [m, m, deg]
+  std::string world;                         ///< empty: exact
+  long long seed = -1;                       ///< < 0: 1
+  double mismatch = 0.0;
+  std::string log;                           ///< non-empty: JSON Lines log
+  std::string db;                            ///< non-empty: believe the knowledge base's measurements
+  std::string camera_calibration = "touch";  ///< touch or none
+};
+/// `oms push`'s report for `request`. @throws std::exception with a one-line message on bad input.
+nlohmann::json ControlledPushReport(const PushRequest& request);
+/// "X,Y,YAW" [m, m, deg] as a pose in W. @throws std::invalid_argument naming `flag`.
+oms::geometry::Pose2 ParsePoseText(const std::string& text, const char* flag);
+/// `oms topple OBJECT`'s report (world empty: mujoco; seed < 0: 1).
+nlohmann::json ToppleReport(const std::string& object, const std::string& world, long long seed,
+                            const std::string& log);
 
 }  // namespace oms::cli

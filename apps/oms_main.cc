@@ -18,6 +18,7 @@
 
 #include "commands.h"
 #include "oms/exploration/estimate.h"
+#include "oms/frontend/event_sentences.h"
 #include "oms/exploration/finger_procedures.h"
 #include "oms/knowledge/estimate_store.h"
 #include "oms/mechanics/exact_limit_surface.h"
@@ -621,6 +622,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   json alerts = json::array();
   for (const auto& a : m.alerts) {
     alerts.push_back({{"t_s", a.alert.t_s},
+                      {"text", oms::frontend::DescribeAlert(a.alert, q.truth.name, r.duration_s)},
                       {"kind", oms::prediction::AlertKindName(a.alert.kind)},
                       {"onset_s", a.alert.onset_stamp_s},
                       {"size_mm", 1e3 * a.alert.size_m},
@@ -628,6 +630,22 @@ json ControlledPush(const std::string& object, const std::string& from, const st
                       {"confidence", a.alert.confidence}});
   }
   j["alerts"] = alerts;
+  // for the high level: the alerts grouped per kind and told in words, then the outcome
+  std::vector<oms::prediction::Alert> raw;
+  for (const auto& a : m.alerts) raw.push_back(a.alert);
+  json events = json::array();
+  for (const auto& e : oms::frontend::GroupAlerts(raw, q.truth.name, r.duration_s)) {
+    events.push_back({{"t_s", e.first_t_s},
+                      {"until_s", e.last_t_s},
+                      {"kind", oms::prediction::AlertKindName(e.kind)},
+                      {"alerts", e.count},
+                      {"max_size_mm", 1e3 * e.max_size_m},
+                      {"max_size_deg", e.max_size_rad * kDeg},
+                      {"text", e.text}});
+  }
+  j["summary"] = oms::frontend::DescribePushOutcome(r, q.truth.name);
+  events.push_back({{"t_s", r.duration_s}, {"kind", "outcome"}, {"text", j["summary"]}});
+  j["events"] = events;
   j["mismatch"] = mismatch;
   j["plan_exact_checks"] = q.plan_exact_checks;
   j["plan_saturation_weight"] = q.plan_saturation_weight;
@@ -856,10 +874,28 @@ json ToppleSlide(const std::string& object, oms::mechanics::PushMode mode, doubl
             {"duration_s", r.duration_s},
             {"log", log_path.empty() ? json(nullptr) : json(log_path)}};
   if (mode == oms::mechanics::PushMode::kSlide) j["distance_m"] = q.distance_m;
+  j["summary"] = oms::frontend::DescribeToppleOutcome(r, q.object.name);
   return j;
 }
 
 }  // namespace
+
+namespace oms::cli {
+
+json ControlledPushReport(const PushRequest& request) {
+  BeliefOptions belief;
+  belief.db = request.db;
+  return ControlledPush(request.object, request.from, request.to, request.world, request.seed, request.mismatch,
+                        false, request.log, false, false, "filter", belief, "", 3, 1.0, request.camera_calibration);
+}
+
+oms::geometry::Pose2 ParsePoseText(const std::string& text, const char* flag) { return ParsePose(text, flag); }
+
+json ToppleReport(const std::string& object, const std::string& world, long long seed, const std::string& log) {
+  return ToppleSlide(object, oms::mechanics::PushMode::kTopple, 0.0, world, seed, log);
+}
+
+}  // namespace oms::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"oms — the Object Model System: compact physical models of objects for pushing"};
@@ -1133,6 +1169,14 @@ int main(int argc, char** argv) {
                              push_saturation_weight, push_camera_calibration);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
+      }
+    }
+    if (out.is_object() && out.contains("text_lines")) {  // a report with a plain-text form (oms do)
+      const json lines = out["text_lines"];
+      out.erase("text_lines");
+      if (!as_json) {
+        for (const auto& line : lines) std::cout << line.get<std::string>() << "\n";
+        return 0;
       }
     }
     if (*demo && !as_json) {
