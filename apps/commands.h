@@ -48,6 +48,7 @@ struct PushRequest {
   std::string log;                           ///< non-empty: JSON Lines log
   std::string db;                            ///< non-empty: believe the knowledge base's measurements
   std::string camera_calibration = "touch";  ///< touch or none
+  long long truth_seed = -1;                 ///< >= 0: the simulated object is the catalog's drawn ±30 % (as oms push)
 };
 /// `oms push`'s report for `request`. @throws std::exception with a one-line message on bad input.
 nlohmann::json ControlledPushReport(const PushRequest& request);

@@ -15,6 +15,8 @@
 #include "oms/frontend/action_language.h"
 #include "oms/frontend/event_sentences.h"
 #include "oms/geometry/pose2.h"
+#include "oms/mechanics/push_height_planner.h"
+#include "oms/models/object_model.h"
 
 namespace {
 
@@ -50,6 +52,7 @@ json TaskJson(const std::string& sentence, const oms::frontend::ActionTask& t) {
   }
   return {{"sentence", sentence},
           {"action", oms::frontend::ActionKindName(t.kind)},
+          {"shape", std::string(oms::models::ResolveObjectModel(t.object)->shape())},
           {"model", oms::frontend::ActionModelName(t.kind)},
           {"verb", t.verb},
           {"object", t.object},
@@ -68,6 +71,7 @@ struct DoOptions {
   std::string log;
   std::string db;
   std::string camera_calibration = "touch";
+  long long truth_seed = -1;
 };
 
 std::string PoseText(const oms::geometry::Pose2& X) {
@@ -76,8 +80,30 @@ std::string PoseText(const oms::geometry::Pose2& X) {
   return buf;
 }
 
+// the pushing controller and the simulator's truths are built on boxes: another shape's model can plan, not run
+void RequireBox(const oms::frontend::ActionTask& task) {
+  const auto model = oms::models::ResolveObjectModel(task.object);
+  if (model->box() != nullptr) return;
+  std::string plan;
+  if (task.kind == oms::frontend::ActionKind::kTopple) {
+    const auto p = oms::mechanics::PlanPushHeight(model->topple_slide(), model->height_m(), Eigen::Vector2d(1.0, 0.0),
+                                                  oms::mechanics::PushMode::kTopple);
+    char buf[160];
+    if (p.feasible) {
+      std::snprintf(buf, sizeof buf, "its model plans the topple at %.3f m with %.2f N, ", p.height_m, p.force_N);
+    } else {
+      std::snprintf(buf, sizeof buf, "its model says it cannot be toppled by one finger (%s), ", p.message.c_str());
+    }
+    plan = buf;
+  }
+  throw std::invalid_argument("the " + task.object + " is a " + std::string(model->shape()) + ": " + plan +
+                              (plan.empty() ? "the" : "but the") + " pushing controller and the simulator handle boxes only so far; nothing was "
+                              "run (see oms describe " + task.object + ", oms plan-height " + task.object + ")");
+}
+
 json RunDo(const DoOptions& o) {
   const oms::frontend::ActionTask task = ParseOrThrow(o.sentence);
+  RequireBox(task);
   json out = {{"parsed", TaskJson(o.sentence, task)}};
   json events = json::array();  // alerts grouped per kind, then the outcome
   json outcome;
@@ -99,6 +125,7 @@ json RunDo(const DoOptions& o) {
     q.log = o.log;
     q.db = o.db;
     q.camera_calibration = o.camera_calibration;
+    q.truth_seed = o.truth_seed;
     outcome = oms::cli::ControlledPushReport(q);
     out["reached"] = outcome.at("reached");
     out["declined"] = outcome.at("declined");
@@ -107,6 +134,17 @@ json RunDo(const DoOptions& o) {
   if (task.kind == oms::frontend::ActionKind::kTopple) {
     events.push_back({{"t_s", outcome.at("duration_s")}, {"kind", "outcome"}, {"text", outcome.at("summary")}});
   }
+  // the instance's properties as the controller believed them, each with where it came from: the robot's own
+  // measurements (--db) over the catalog
+  json properties = json::object();
+  if (outcome.contains("believed_sources") && outcome["believed_sources"].is_object()) {
+    properties = outcome["believed_sources"];
+  } else {
+    for (const auto& v : oms::models::ResolveObjectModel(task.object)->Parameters()) {
+      properties[v.name] = {{"value", v.value}, {"source", "catalog"}};
+    }
+  }
+  out["properties"] = properties;
   out["summary"] = outcome.at("summary");
   out["events"] = events;
   out["outcome"] = outcome;
@@ -147,6 +185,9 @@ const bool registered_do = oms::cli::RegisterCommand([](CLI::App& app, bool& as_
       ->check(CLI::Range(0.0, 0.99));
   cmd->add_option("--log", o->log, "write the run as JSON Lines to this file");
   cmd->add_option("--db", o->db, "believe the robot's own measurements stored in this knowledge base");
+  cmd->add_option("--truth-seed", o->truth_seed, "the simulated object is the catalog's drawn ±30 % with a hidden "
+                                                  "centre-of-pressure offset, seeded (as oms push --truth-seed)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--camera-calibration", o->camera_calibration, "touch (default) or none, as for oms push")
       ->check(CLI::IsMember({"none", "touch"}));
   cmd->add_flag("--json", as_json, "print one JSON object");

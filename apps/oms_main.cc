@@ -27,6 +27,7 @@
 #include "oms/mechanics/push_height_planner.h"
 #include "oms/models/box_model.h"
 #include "oms/models/object_catalog.h"
+#include "oms/models/object_model.h"
 #include "oms/models/quasi_static_push.h"
 #include "oms/robot/reach.h"
 #include "oms/sim/controlled_push.h"
@@ -117,6 +118,34 @@ json PredictStatic(const BoxModel& model, oms::models::Face face, double height,
     j["rotation_axis"] = nullptr;
   }
   return j;
+}
+
+// an Object Model that is not a box (through the association map): its shape and parameters
+json ShapeObjectJson(const oms::models::ObjectModel& m) {
+  json j = {{"name", m.name()}, {"shape", std::string(m.shape())}, {"height_m", m.height_m()}};
+  for (const auto& v : m.Parameters()) j[v.name] = v.value;
+  j["weight_N"] = m.mass_kg() * oms::models::kGravity;
+  return j;
+}
+
+// the pushing height of a model that is not a box: it has no faces, the push goes along +x of O
+json ShapePlanHeight(const oms::models::ObjectModel& m, const std::string& mode, double finger_diameter) {
+  oms::mechanics::PushHeightOptions opt;
+  opt.finger_diameter_m = finger_diameter;
+  const auto pm = mode == "slide" ? oms::mechanics::PushMode::kSlide : oms::mechanics::PushMode::kTopple;
+  const auto plan = oms::mechanics::PlanPushHeight(m.topple_slide(), m.height_m(), Eigen::Vector2d(1.0, 0.0), pm, opt);
+  return {{"object", m.name()},
+          {"shape", std::string(m.shape())},
+          {"mode", mode},
+          {"push_direction_O", json::array({1.0, 0.0})},
+          {"feasible", plan.feasible},
+          {"height_m", plan.feasible ? json(plan.height_m) : json(nullptr)},
+          {"force_N", plan.feasible ? json(plan.force_N) : json(nullptr)},
+          {"force_low_N", plan.force_low_N},
+          {"force_high_N", plan.force_high_N},
+          {"h_min_m", plan.h_min_m},
+          {"h_max_m", plan.h_max_m},
+          {"message", plan.message}};
 }
 
 json PlanHeight(const BoxModel& model, const std::string& mode, double finger_diameter, oms::models::Face face) {
@@ -885,6 +914,7 @@ namespace oms::cli {
 json ControlledPushReport(const PushRequest& request) {
   BeliefOptions belief;
   belief.db = request.db;
+  belief.truth_seed = request.truth_seed;
   return ControlledPush(request.object, request.from, request.to, request.world, request.seed, request.mismatch,
                         false, request.log, false, false, "filter", belief, "", 3, 1.0, request.camera_calibration);
 }
@@ -1151,6 +1181,11 @@ int main(int argc, char** argv) {
       out = Reach(reach_target, reach_obstacles, reach_urdf);
     } else if (*simulate) {
       out = Simulate(scenario_path, world, seed, log_path, simulate_html);
+    } else if ((*describe || *plan) && !oms::models::FindCatalogObject(object) &&
+               oms::models::ResolveObjectModel(object)->box() == nullptr) {
+      // a shape other than the box, through the association map (docs/action_language.md, "Object Models")
+      const auto m = oms::models::ResolveObjectModel(object);
+      out = *describe ? ShapeObjectJson(*m) : ShapePlanHeight(*m, mode, Finite(finger_diameter, "--finger-diameter"));
     } else {
       const BoxModel model(oms::models::ResolveObject(object));
       if (*describe) {

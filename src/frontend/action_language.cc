@@ -7,7 +7,7 @@
 #include <initializer_list>
 #include <numbers>
 
-#include "oms/models/object_catalog.h"
+#include "oms/models/object_model.h"
 
 namespace oms::frontend {
 namespace {
@@ -146,7 +146,8 @@ bool IsTurnVerb(std::string_view w) { return In(w, {"turn", "rotate", "spin"}); 
 bool IsToppleVerb(std::string_view w) { return In(w, {"topple", "tip", "knock", "overturn"}); }
 bool IsArticle(std::string_view w) { return In(w, {"the", "a", "an", "this", "that", "my", "our", "your"}); }
 bool IsNoun(std::string_view w) {
-  return In(w, {"box", "carton", "pack", "package", "packet", "container", "cube", "object"});
+  return In(w, {"box", "carton", "pack", "package", "packet", "container", "cube", "object", "can", "cylinder", "jar",
+                "tin", "bottle"});
 }
 
 // a length unit's size in metres, or 0
@@ -853,14 +854,12 @@ ParseResult ParseAction(std::string_view sentence, const std::vector<std::string
   return Parser(sentence, std::move(lexed.tokens), objects).Run();
 }
 
-std::vector<std::string> CatalogObjectNames() {
-  std::vector<std::string> names;
-  for (const auto& p : models::BuiltinCatalog()) names.push_back(p.name);
-  return names;
-}
+std::vector<std::string> CatalogObjectNames() { return models::KnownObjectNames(); }
 
 std::string CanonicalSentence(const ActionTask& task) {
-  const std::string object = "the " + task.object + " box";
+  // "the ice-tea box", but "the soda-can" when the name ends in a noun of its own
+  const auto words = NameWords(task.object);
+  const std::string object = "the " + task.object + (!words.empty() && IsNoun(words.back()) ? "" : " box");
   if (task.kind == ActionKind::kTopple) return "topple " + object;
   char buf[96];
   std::vector<std::string> clauses;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_run.h"
+#include "oms/knowledge/estimate_store.h"
 
 namespace {
 
@@ -67,7 +68,7 @@ TEST(DoCli, ParseReportsTheModelTheObjectAndTheGoal) {
 
 TEST(DoCli, ASentenceItCannotMapIsOneLineNamingThePartAndAValidForm) {
   EXPECT_EQ(ErrorLine("parse 'slide the milk box 15 cm to the front' --json"),
-            "oms: error: did not understand 'milk box' (at 10): is not an object I know (ice-tea, coffee, cereal); "
+            "oms: error: did not understand 'milk box' (at 10): is not an object I know (ice-tea, coffee, cereal, soda-can); "
             "say e.g. 'slide the ice tea box 15 cm to the front'\n");
   EXPECT_THAT(ErrorLine("parse 'slide the ice tea box 15 cm up'"), HasSubstr("'15 cm up' (at 22)"));
   EXPECT_THAT(ErrorLine("parse ''"), HasSubstr("the sentence is empty"));
@@ -128,6 +129,59 @@ TEST(DoCli, ATaskThatCannotRunIsOneErrorLine) {
   EXPECT_THAT(ErrorLine("do 'topple the coffee box' --from 0.8,-0.2,0"), HasSubstr("--from"));
   EXPECT_THAT(ErrorLine("do 'topple the coffee box' --world exact"), HasSubstr("mujoco"));
   EXPECT_THAT(ErrorLine("do 'slide the ice tea box 15 cm to the front' --from nan,0,0"), HasSubstr("--from"));
+}
+
+TEST(DoCli, TheInstanceInUseComesFromTheCatalogAndTheKnowledgeBaseWithEachValuesSource) {
+  // the robot measured this ice-tea box heavier than the catalog says: its store has the mass, not the friction
+  const std::string db = Scratch("do_kb.sqlite");
+  std::remove(db.c_str());
+  {
+    auto store = oms::knowledge::EstimateStore::Open(db);
+    oms::knowledge::StoredEstimate row;
+    row.instance = "ice-tea";
+    row.parameter = std::string(oms::knowledge::kMassKg);
+    row.value = 0.45;
+    row.std = 0.002;
+    row.method = "tilt";
+    row.time_utc = "2026-12-18T10:00:00Z";
+    store.Save({row});
+  }
+  const json j = Json("do 'slide the ice tea box 15 cm to the front' --db " + db + " --json");
+  EXPECT_EQ(j["reached"], true) << j["summary"];
+  EXPECT_DOUBLE_EQ(j["properties"]["mass_kg"]["value"].get<double>(), 0.45);
+  EXPECT_THAT(j["properties"]["mass_kg"]["source"].get<std::string>(), HasSubstr("measured (tilt, 2026-12-18T10:00:00Z"));
+  EXPECT_DOUBLE_EQ(j["properties"]["mu_table_static"]["value"].get<double>(), 0.298);
+  EXPECT_EQ(j["properties"]["mu_table_static"]["source"], "catalog");
+  // without a knowledge base every value is the catalog's
+  const json c = Json("parse 'slide the ice tea box 15 cm to the front' --json");
+  EXPECT_FALSE(c.contains("properties"));
+  EXPECT_THAT(ErrorLine("do 'slide the ice tea box 15 cm to the front' --db " + Scratch("none.sqlite")),
+              HasSubstr("no such knowledge base"));
+}
+
+TEST(DoCli, AnotherShapesModelIsFoundThroughTheAssociationMapAndSaysWhatItCannotRun) {
+  const json parsed = Json("parse 'topple the soda can' --json");
+  EXPECT_EQ(parsed["object"], "soda-can");
+  EXPECT_EQ(parsed["shape"], "cylinder");
+  EXPECT_EQ(parsed["model"], "topple_slide");
+  EXPECT_EQ(Json("parse 'slide the ice tea box 15 cm to the front' --json")["shape"], "box");
+  // its model plans; the controller and the simulator are box-only, so `do` says so and runs nothing
+  EXPECT_THAT(ErrorLine("do 'topple the soda can'"),
+              HasSubstr("the soda-can is a cylinder: its model plans the topple at 0.107 m with 1.12 N, but the "
+                        "pushing controller and the simulator handle boxes only so far; nothing was run"));
+  EXPECT_THAT(ErrorLine("do 'push the soda can 10 cm left'"), HasSubstr("nothing was run"));
+  const json can = Json("describe soda-can --json");
+  EXPECT_EQ(can["shape"], "cylinder");
+  EXPECT_DOUBLE_EQ(can["radius_m"].get<double>(), 0.033);
+  EXPECT_NEAR(can["c_m"].get<double>(), 2.0 * 0.033 / 3.0, 1e-15);  // the disc's 2R/3
+  const json plan = Json("plan-height soda-can --mode topple --json");
+  EXPECT_EQ(plan["feasible"], true);
+  // it tips before it slides: the force lies in the topple window below 0.9 μ_s m g
+  EXPECT_NEAR(plan["force_N"].get<double>(), 0.37 * 9.81 * 0.033 / plan["height_m"].get<double>(), 1e-9);
+  EXPECT_LT(plan["force_N"].get<double>(), 0.9 * 0.35 * 0.37 * 9.81);
+  const json jar = Json(std::string("describe ") + OMS_SOURCE_DIR + "/examples/objects/jar.yaml --json");
+  EXPECT_EQ(jar["shape"], "cylinder");
+  EXPECT_DOUBLE_EQ(jar["com_height_m"].get<double>(), 0.06);
 }
 
 }  // namespace

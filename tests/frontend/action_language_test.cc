@@ -103,6 +103,8 @@ std::vector<Row> Table() {
       Move("SLIDE THE CEREAL BOX 8 CM TO THE RIGHT SIDE", "cereal", 0.0, -0.08),
       Move("push the cereal box left 10 cm", "cereal", 0.0, 0.10),
       Move("push the cereal box to the left by 10 cm", "cereal", 0.0, 0.10),
+      Move("push the soda can 10 cm left", "soda-can", 0.0, 0.10),  // a cylinder: the name ends in its noun
+      Topple("knock over the soda can", "soda-can"),
       // units
       Move("slide the coffee box 0.15 m to the front", "coffee", 0.15, 0.0),
       Move("slide the coffee box 0.15 meters to the front", "coffee", 0.15, 0.0),
@@ -336,7 +338,7 @@ TEST(ActionLanguage, TheUnknownObjectsExampleNamesTheClosestKnownOne) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error.example, "slide the cereal box 15 cm to the front");
   EXPECT_EQ(r.error.What(),
-            "did not understand 'cereals box' (at 10): is not an object I know (ice-tea, coffee, cereal); say e.g. "
+            "did not understand 'cereals box' (at 10): is not an object I know (ice-tea, coffee, cereal, soda-can); say e.g. "
             "'slide the cereal box 15 cm to the front'");
 }
 

@@ -72,7 +72,7 @@ struct ParseResult {
 /// cannot map gives an error naming the part, never a guess, never an exception (except std::bad_alloc).
 ParseResult ParseAction(std::string_view sentence, const std::vector<std::string>& objects);
 
-/// The built-in catalog's object names, in catalog order.
+/// Every object the built-in catalog knows by name, boxes and other shapes (models::KnownObjectNames).
 std::vector<std::string> CatalogObjectNames();
 
 /// A sentence in the language's own words that parses back to `task` (for reports and round-trip tests), e.g.
