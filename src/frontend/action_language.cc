@@ -856,38 +856,46 @@ ParseResult ParseAction(std::string_view sentence, const std::vector<std::string
 
 std::vector<std::string> CatalogObjectNames() { return models::KnownObjectNames(); }
 
+namespace {
+
+// a number the language reads back: fixed notation, no exponent (the parser takes none), no trailing zeros, no "-0"
+std::string Decimal(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9f", v);
+  std::string t = buf;
+  while (!t.empty() && t.back() == '0') t.pop_back();
+  if (!t.empty() && t.back() == '.') t.pop_back();
+  if (t == "-0") t = "0";
+  return t;
+}
+
+}  // namespace
+
 std::string CanonicalSentence(const ActionTask& task) {
   // "the ice-tea box", but "the soda-can" when the name ends in a noun of its own
   const auto words = NameWords(task.object);
   const std::string object = "the " + task.object + (!words.empty() && IsNoun(words.back()) ? "" : " box");
   if (task.kind == ActionKind::kTopple) return "topple " + object;
-  char buf[96];
   std::vector<std::string> clauses;
   if (task.p_W_goal) {
-    std::snprintf(buf, sizeof buf, "to x %.9g y %.9g", task.p_W_goal->x(), task.p_W_goal->y());
-    std::string place = buf;
-    if (task.yaw_goal_rad) {
-      std::snprintf(buf, sizeof buf, " yaw %.9g degrees", *task.yaw_goal_rad / kDegToRad);
-      place += buf;
-    }
+    std::string place = "to x " + Decimal(task.p_W_goal->x()) + " y " + Decimal(task.p_W_goal->y());
+    if (task.yaw_goal_rad) place += " yaw " + Decimal(*task.yaw_goal_rad / kDegToRad) + " degrees";
     clauses.push_back(place);
   }
   const auto axis = [&](double v, const char* plus, const char* minus) {
     if (task.p_W_goal || v == 0.0) return;
-    std::snprintf(buf, sizeof buf, "%.9g mm %s", std::abs(v) * 1e3, v > 0 ? plus : minus);
-    clauses.emplace_back(buf);
+    clauses.push_back(Decimal(std::abs(v) * 1e3) + " mm " + (v > 0 ? plus : minus));
   };
   axis(task.move_W_m.x(), "to the front", "to the back");
   axis(task.move_W_m.y(), "to the left", "to the right");
   const bool moves = !clauses.empty();
   if (!task.p_W_goal && task.yaw_goal_rad) {
-    std::snprintf(buf, sizeof buf, "%sto %.9g degrees", moves ? "turn it " : "", *task.yaw_goal_rad / kDegToRad);
-    clauses.emplace_back(buf);
+    clauses.push_back(std::string(moves ? "turn it " : "") + "to " + Decimal(*task.yaw_goal_rad / kDegToRad) +
+                      " degrees");
   }
   if (task.turn_rad != 0.0) {
-    std::snprintf(buf, sizeof buf, "%s%.9g degrees %s", moves ? "turn it " : "", std::abs(task.turn_rad) / kDegToRad,
-                  task.turn_rad > 0 ? "counterclockwise" : "clockwise");
-    clauses.emplace_back(buf);
+    clauses.push_back(std::string(moves ? "turn it " : "") + Decimal(std::abs(task.turn_rad) / kDegToRad) +
+                      " degrees " + (task.turn_rad > 0 ? "counterclockwise" : "clockwise"));
   }
   std::string s = (task.p_W_goal ? "move " : moves ? "push " : "turn ") + object;
   for (std::size_t k = 0; k < clauses.size(); ++k) s += (k ? " and " : " ") + clauses[k];

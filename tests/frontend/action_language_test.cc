@@ -292,8 +292,9 @@ TEST(ActionLanguage, TheGoalIsTakenFromThePoseWhenTheActionRuns) {
 }
 
 TEST(ActionLanguage, TheCanonicalSentenceParsesBackToTheSameTask) {
-  // each form of goal, including the ones scripts/fuzz.sh found unprintable: an absolute yaw alone or after a move
-  for (const std::string s : {"rotate the coffee box to 6\xC2\xB0", "push the coffee box 10 cm left and turn it to 90",
+  // each form of goal, including the ones scripts/fuzz.sh found unprintable: an absolute yaw alone or after a move,
+  // and a yaw that wraps to a rounding residue (-9000° is 0 up to 1e-13 rad: printed with an exponent, unreadable)
+  for (const std::string s : {"rotate the coffee box to 6\xC2\xB0", "push cereal front turn To-9000", "push the coffee box 10 cm left and turn it to 90",
                               "move the coffee box to x 0.7 y -0.12 yaw 30 and", "topple the cereal box",
                               "move the coffee box to 0.7, -0.12 and turn it 20 degrees clockwise",
                               "turn the ice tea box 0.1 rad"}) {
