@@ -304,7 +304,30 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     v_WF_ = finger->v_WF;
     have_finger_ = true;
   }
-  if (force && force->f_W.allFinite()) {
+  // the boundary: a force reading is used when it is finite and fresh (its sequence advances, and it does not
+  // repeat the last value exactly for frozen_force_readings readings: a noisy sensor never does)
+  bool force_fresh = false;
+  if (force) {
+    if (!force->f_W.allFinite() || !std::isfinite(force->stamp_s)) {
+      ++readings_rejected_;
+    } else {
+      const bool advances = !have_force_sequence_ || force->sequence > last_force_sequence_;
+      force_repeats_ = force->f_W == last_force_raw_ ? force_repeats_ + 1 : 0;
+      last_force_raw_ = force->f_W;
+      const bool frozen = params_.frozen_force_readings > 0 && force_repeats_ >= params_.frozen_force_readings;
+      if (advances) {
+        last_force_sequence_ = force->sequence;
+        have_force_sequence_ = true;
+      }
+      force_fresh = advances && !frozen;
+      if (force_fresh) {
+        last_force_fresh_s_ = t_s;
+      } else {
+        ++readings_rejected_;
+      }
+    }
+  }
+  if (force_fresh) {
     // tare while the finger is surely free (before the approach), then touch = a force above the threshold
     // … and only with readings near the tare so far: a bump into the object on the way to the pre-contact point
     // must not be averaged in (a tare off by the bump's force reads touch when there is none)
@@ -319,7 +342,14 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     touching_ = force_N_.head<2>().norm() > params_.touch_force_N;
     if (touching_) last_touch_s_ = t_s;
   }
-  if (camera) {
+  // a camera frame is used when its pose and stamp are finite and it is newer than the last one used (a frozen
+  // camera repeats its stamp)
+  const bool camera_ok = camera && std::isfinite(camera->stamp_s) && camera->X_WO.vector().allFinite() &&
+                         camera->stamp_s > last_camera_stamp_s_;
+  if (camera && !camera_ok) ++readings_rejected_;
+  if (camera_ok) {
+    last_camera_stamp_s_ = camera->stamp_s;
+    last_camera_accept_s_ = t_s;
     sim::CameraReading frame = *camera;
     frame.X_WO = X_WWhat_ * frame.X_WO;  // the measured calibration removed (identity without one)
     tracker_.OnCamera(frame);
@@ -344,6 +374,18 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
   if (phase_ == TaskPhase::kPush) push_time_s_ += dt;
   if (phase_ != TaskPhase::kDone && phase_ != TaskPhase::kRetreat && t_s >= params_.time_limit_s) {
     Finish("time_limit", t_s);
+  }
+  // the watchdogs and the force limit, once the finger moves toward the object: stop, then retreat
+  const bool near_object =
+      phase_ == TaskPhase::kApproach || phase_ == TaskPhase::kPush || phase_ == TaskPhase::kBackOff;
+  if (near_object) {
+    if (t_s - last_camera_accept_s_ > params_.camera_watchdog_s) {
+      Finish("camera_stale", t_s);
+    } else if (t_s - last_force_fresh_s_ > params_.force_watchdog_s) {
+      Finish("force_stale", t_s);
+    } else if (force_N_.head<2>().norm() > params_.max_force_N) {
+      Finish("force_limit", t_s);
+    }
   }
   // the law runs when a finger reading arrives (the robot's state rate); the command is held in between
   if (!finger && phase_ != TaskPhase::kDone) return command_;

@@ -78,6 +78,8 @@ TEST(PushTask, StopsWhenTheObjectIsLeavingTheGoal) {
   PushTaskParams params;
   // the camera-only estimate believes every frame: the scripted motion, which no push could cause, is not gated
   params.estimator = PoseEstimator::kCamera;
+  // the scripted force is noise-free: it repeats exactly, which the task would take for a frozen sensor
+  params.frozen_force_readings = 0;
   PushTask task(model, X_WG, params);
   const double dt = 0.01, half = 0.5 * model.params().dimensions_m.x();
   Eigen::Vector2d p_WF = X_WO * Eigen::Vector2d(0.12, 0.0);  // behind the +x face, as the scenario places it
@@ -96,6 +98,7 @@ TEST(PushTask, StopsWhenTheObjectIsLeavingTheGoal) {
     finger.p_WF = Eigen::Vector3d(p_WF.x(), p_WF.y(), 0.02);
     sim::ForceReading force;
     force.stamp_s = t;
+    force.sequence = static_cast<std::uint64_t>(k);
     const geometry::BoundaryPoint bp = model.support_O().NearestBoundaryPoint(X_WO.TransformToChild(p_WF));
     touching = !bp.inside && bp.distance <= params.finger_radius_m + 1e-4;
     if (touching) force.f_W = Eigen::Vector3d(-1.0, 0.0, 0.0);

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -152,6 +153,20 @@ struct PushTaskParams {
   /// to its own-model search on that face). nullopt keeps the present choice. Not called for the re-placements
   /// that only re-centre a leaning push line.
   std::function<std::optional<FaceChoice>(const geometry::Pose2& X_WO, int edge)> choose_on_face;
+
+  /// Safety (docs/faults.md). A reading with a NaN or infinite value, or a camera frame not newer than the last one
+  /// accepted (a frozen or replayed camera), is rejected at the boundary and counted (readings_rejected()).
+  /// The watchdogs stop the push (end_reason "camera_stale", "force_stale") when, once the finger moves toward
+  /// the object, no fresh camera frame has been accepted for camera_watchdog_s, or no fresh force reading for
+  /// force_watchdog_s [s]. A force reading is not fresh when its sequence does not advance, or when it repeats
+  /// the previous value exactly for frozen_force_readings readings in a row (a noisy sensor never does; 0: off,
+  /// for ideal sensors).
+  double camera_watchdog_s = 1.0;
+  double force_watchdog_s = 0.2;
+  int frozen_force_readings = 25;
+  /// The push stops (end_reason "force_limit") when the measured force, tare removed, exceeds this [N]; +inf: no
+  /// limit (the simulator sets one per object: sim::ForceLimit).
+  double max_force_N = std::numeric_limits<double>::infinity();
 };
 
 /// Corrects the task's camera frames by the measured calibration X̂_ŴW and shrinks the tracker's and the filter's
@@ -202,6 +217,8 @@ class PushTask {
   bool touching() const { return touching_; }
   /// The estimate the law runs on has been initialized (by the first camera frame): before, estimate() means nothing.
   bool estimate_ready() const { return EstimatorReady(); }
+  /// Readings rejected at the boundary: non-finite values, camera frames not newer than the last accepted.
+  int readings_rejected() const { return readings_rejected_; }
   /// The force sensor's tare, averaged while the finger was surely free [N, W].
   const Eigen::Vector3d& force_tare_N() const { return tare_N_; }
 
@@ -251,6 +268,14 @@ class PushTask {
   double last_touch_s_ = 0.0;
   double phase_start_s_ = 0.0;
   double push_time_s_ = 0.0, last_t_ = 0.0;
+  // the boundary and the watchdogs
+  int readings_rejected_ = 0;
+  double last_camera_stamp_s_ = -std::numeric_limits<double>::infinity();
+  double last_camera_accept_s_ = 0.0, last_force_fresh_s_ = 0.0;
+  std::uint64_t last_force_sequence_ = 0;
+  bool have_force_sequence_ = false;
+  Eigen::Vector3d last_force_raw_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  int force_repeats_ = 0;
   Eigen::Vector2d retreat_from_W_ = Eigen::Vector2d::Zero(), retreat_dir_W_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d command_ = Eigen::Vector3d::Zero();
   PushCommand last_;
