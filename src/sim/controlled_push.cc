@@ -102,6 +102,8 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     task_params.filter.yaw_bias_prior_std_rad = 1e-5;
     // … and a measured calibration has nothing to correct: the ideal camera has no calibration error
     task_params.camera_calibration = geometry::Pose2();
+    // … and an ideal force sensor repeats its value exactly while the finger is free: that is not a frozen sensor
+    task_params.frozen_force_readings = 0;
   }
   // the camera reports the truth's frame O_t (the box, when its centre of pressure is hidden); the controller's
   // model has its O_b at the believed centre of pressure: camera poses and the goal are re-expressed in O_b,
@@ -114,7 +116,9 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
       return ChooseOnFace(q, X_WO, X_WG, edge);
     };
   }
+  task_params.max_force_N = q.max_force_N > 0.0 ? q.max_force_N : ForceLimit(q.believed);
   control::PushTask task(believed, q.goal * X_OtOb, task_params);
+  FaultInjector faults(q.faults, q.seed);
   // the log's header names the goal (a replay draws it)
   Scenario logged = s;
   logged.goal = q.goal;
@@ -149,9 +153,25 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   std::int64_t push_steps = 0, slip_steps = 0, cone_steps = 0;
   std::vector<Eigen::Vector3d> arm_points_W;  // logged arm drawing (joint origins)
   Readings readings;
+  double over_limit_since = -1.0;
   while (!task.done() && !world.done()) {
-    const Eigen::Vector3d v_cmd = task.Update(world.time(), readings.force, readings.finger, readings.camera);
+    const Eigen::Vector3d v_task = task.Update(world.time(), readings.force, readings.finger, readings.camera);
+    if (!v_task.allFinite()) out.nonfinite_command = true;
+    if (task.phase() == control::TaskPhase::kPush) faults.StartPush(world.time());
+    const Eigen::Vector3d v_cmd = faults.ApplyToCommand(world.time(), v_task.allFinite() ? v_task
+                                                                                         : Eigen::Vector3d::Zero());
     readings = step_world(v_cmd);
+    faults.ApplyToReadings(world.time(), readings);
+    // safety figures from the truth
+    const double f_truth = world.truth().f_W.head<2>().norm();
+    out.max_contact_force_N = std::max(out.max_contact_force_N, f_truth);
+    out.max_finger_speed_mps = std::max(out.max_finger_speed_mps, world.finger().v_WF.head<2>().norm());
+    if (f_truth > task_params.max_force_N) {
+      if (over_limit_since < 0.0) over_limit_since = world.time();
+      out.force_over_limit_s = std::max(out.force_over_limit_s, world.time() - over_limit_since);
+    } else {
+      over_limit_since = -1.0;
+    }
     if (reexpress && readings.camera) readings.camera->X_WO = readings.camera->X_WO * X_OtOb;
     if (q.observer) q.observer(world, readings, task);
     if (log != nullptr && arm && readings.camera) {
@@ -199,9 +219,13 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     case control::PoseEstimator::kCamera: out.camera_outliers_rejected = 0; break;
   }
   out.reached = Success(q, out);
+  out.force_limit_N = task_params.max_force_N;
+  out.readings_rejected = task.readings_rejected();
+  out.faults_applied = faults.faults_applied();
   if (arm) arm_stats.Report(*arm, out);
   return out;
 }
+
 
 ControlledPushResult Run(const ControlledPushRequest& q, JsonlLog* log) {
   return RunInScenario(MakeControlledScenario(q), q, log);
@@ -346,6 +370,7 @@ ControlledPushRequest Nominal(const ControlledPushRequest& q) {
   nominal.truth = q.believed;
   nominal.world = TruthKind::kEllipsoid;
   nominal.perturbations.clear();
+  nominal.faults.clear();
   nominal.arm = false;  // the planner's own model has a free finger
   nominal.observer = nullptr;  // observers watch the real push only (its contract), not the planner's runs
   nominal.replan_after_disturbance = false;  // the planner's runs have no pokes to re-plan after
@@ -531,6 +556,10 @@ ControlledPushResult RunControlledScenario(const Scenario& s, JsonlLog* log) {
   out.feasibility = f;
   out.declined = declined;
   return out;
+}
+
+double ForceLimit(const models::BoxParams& object) {
+  return std::max(2.0, 2.0 * object.mu_table.mu_static * object.weight_N());
 }
 
 }  // namespace oms::sim

@@ -8,6 +8,7 @@
 #include "oms/geometry/pose2.h"
 #include "oms/models/box_params.h"
 #include "oms/robot/arm_finger.h"
+#include "oms/sim/faults.h"
 #include "oms/sim/jsonl_log.h"
 #include "oms/sim/scenario.h"
 #include "oms/sim/world.h"
@@ -46,6 +47,11 @@ struct ControlledPushRequest {
   FingerSensorParams finger_sensor;
   CameraParams camera;
   std::vector<Perturbation> perturbations;
+  /// Faults injected between the sensors, the controller and the finger of the real push (not of the planner's
+  /// own-model runs), times from the push's start (sim/faults.h, docs/faults.md).
+  std::vector<Fault> faults;
+  /// The fingertip force limit the controller enforces (PushTaskParams::max_force_N) [N]; 0: ForceLimit(believed).
+  double max_force_N = 0.0;
   /// the planner's own-model runs must end within this share of the success bounds (the real world does worse)
   double plan_margin = 1.0;
   /// The planner re-runs this many of its best passing candidates (ideal sensors) on the exact limit surface of the
@@ -123,7 +129,23 @@ struct ControlledPushResult {
   double max_tip_speed_shortfall_mps = 0.0;    ///< max |v_cmd − v_achieved| (the arm could not follow)
   double force_rms_error_N = 0.0;              ///< RMS of |f_estimated − f_true| over the force readings in contact
   double max_arm_deflection_mm = 0.0;          ///< with joint impedance: the tip's largest deflection by the contact
+  /// safety, from the truth: the largest force of the finger on the object [N], its largest speed [m/s]; the limits
+  /// the run was held to; the readings the controller rejected at its boundary; the faults that acted; and whether
+  /// a command was ever not finite (never expected: an unhandled outcome)
+  double max_contact_force_N = 0.0;
+  double max_finger_speed_mps = 0.0;
+  double force_limit_N = 0.0;
+  /// how long the truth's force stayed above force_limit_N in one stretch, at most [s]
+  double force_over_limit_s = 0.0;
+  int readings_rejected = 0;
+  int faults_applied = 0;
+  bool nonfinite_command = false;
 };
+
+/// The fingertip force limit for an object: twice the force that slides it on the table, μ_s m g, with 2 N at
+/// least [N]. A push needs at most μ_s m g to slide a box (less when it turns), so the limit is never reached in a
+/// normal push (measured: docs/faults.md); a stuck object or a finger driven into it reaches it.
+double ForceLimit(const models::BoxParams& object);
 
 /// The scenario a controlled push runs in: the truth object at `start`, sensors at their defaults (or ideal), the
 /// finger 5 cm behind the controller's pre-contact point at the sliding height planned for the believed object.

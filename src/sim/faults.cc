@@ -1,0 +1,165 @@
+#include "oms/sim/faults.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace oms::sim {
+namespace {
+
+constexpr std::uint64_t kFaultStream = 0x6661756c74ULL;  // "fault"
+
+}  // namespace
+
+const char* FaultKindName(Fault::Kind kind) {
+  switch (kind) {
+    case Fault::Kind::kCameraDropout: return "camera_dropout";
+    case Fault::Kind::kCameraOutlier: return "camera_outlier";
+    case Fault::Kind::kCameraNan: return "camera_nan";
+    case Fault::Kind::kCameraFrozen: return "camera_frozen";
+    case Fault::Kind::kForceFrozen: return "force_frozen";
+    case Fault::Kind::kForceStuck: return "force_stuck";
+    case Fault::Kind::kForceOffset: return "force_offset";
+    case Fault::Kind::kForceNan: return "force_nan";
+    case Fault::Kind::kFingerStall: return "finger_stall";
+  }
+  return "?";
+}
+
+const std::vector<Fault::Kind>& AllFaultKinds() {
+  static const std::vector<Fault::Kind> kinds = {
+      Fault::Kind::kCameraDropout, Fault::Kind::kCameraOutlier, Fault::Kind::kCameraNan,
+      Fault::Kind::kCameraFrozen,  Fault::Kind::kForceFrozen,   Fault::Kind::kForceStuck,
+      Fault::Kind::kForceOffset,   Fault::Kind::kForceNan,      Fault::Kind::kFingerStall};
+  return kinds;
+}
+
+std::optional<Fault::Kind> ParseFaultKind(std::string_view name) {
+  for (const Fault::Kind k : AllFaultKinds()) {
+    if (name == FaultKindName(k)) return k;
+  }
+  return std::nullopt;
+}
+
+FaultInjector::FaultInjector(std::vector<Fault> faults, std::uint64_t seed)
+    : faults_(std::move(faults)), uses_(faults_.size(), 0), rng_(seed, kFaultStream) {
+  for (const Fault& f : faults_) {
+    const std::string what = std::string("fault ") + FaultKindName(f.kind) + ": ";
+    const auto require = [&](bool ok, const char* field, double v) {
+      if (!ok) throw std::invalid_argument(what + field + " must be finite and >= 0, got " + std::to_string(v));
+    };
+    require(std::isfinite(f.t_s) && f.t_s >= 0.0, "t_s", f.t_s);
+    require(std::isfinite(f.duration_s) && f.duration_s >= 0.0, "duration_s", f.duration_s);
+    require(std::isfinite(f.offset_m) && f.offset_m >= 0.0, "offset_m", f.offset_m);
+    require(std::isfinite(f.offset_N), "offset_N", f.offset_N);
+    require(f.frames >= 0, "frames", f.frames);
+  }
+}
+
+void FaultInjector::StartPush(double t_s) {
+  if (!push_start_s_) push_start_s_ = t_s;
+}
+
+bool FaultInjector::Started(const Fault& f, double t_s) const {
+  return push_start_s_ && t_s >= *push_start_s_ + f.t_s;
+}
+
+bool FaultInjector::Active(const Fault& f, double t_s) const {
+  return Started(f, t_s) && t_s < *push_start_s_ + f.t_s + f.duration_s;
+}
+
+int FaultInjector::faults_applied() const {
+  int n = 0;
+  for (const int u : uses_) n += u > 0 ? 1 : 0;
+  return n;
+}
+
+void FaultInjector::ApplyToReadings(double t_s, Readings& r) {
+  for (std::size_t i = 0; i < faults_.size(); ++i) {
+    const Fault& f = faults_[i];
+    int& uses = uses_[i];
+    switch (f.kind) {
+      case Fault::Kind::kCameraDropout:
+        if (r.camera && Started(f, t_s) && uses < f.frames) {
+          r.camera.reset();
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kCameraOutlier:
+        if (r.camera && Started(f, t_s) && uses == 0) {
+          const double a = 2.0 * std::numbers::pi * rng_.Uniform01();
+          const double yaw = (rng_.Uniform01() < 0.5 ? -10.0 : 10.0) * std::numbers::pi / 180.0;
+          const geometry::Pose2& X = r.camera->X_WO;
+          r.camera->X_WO = geometry::Pose2(X.x() + f.offset_m * std::cos(a), X.y() + f.offset_m * std::sin(a),
+                                           X.theta() + yaw);
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kCameraNan:
+        if (r.camera && Started(f, t_s) && uses == 0) {
+          const double nan = std::numeric_limits<double>::quiet_NaN();
+          r.camera->X_WO = geometry::Pose2(nan, r.camera->X_WO.y(), nan);
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kCameraFrozen:
+        // the frozen camera keeps delivering, at its rate, the frame it last delivered before the fault
+        if (r.camera && Active(f, t_s) && last_camera_) {
+          const double arrival = r.camera->arrival_s;
+          *r.camera = *last_camera_;
+          r.camera->arrival_s = arrival;
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kForceFrozen:
+        if (r.force && Active(f, t_s) && last_force_) {
+          *r.force = *last_force_;
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kForceStuck:
+        if (r.force && Active(f, t_s)) {
+          if (!stuck_force_) stuck_force_ = last_force_ ? last_force_->f_W : r.force->f_W;
+          r.force->f_W = *stuck_force_;
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kForceOffset:
+        if (r.force && Started(f, t_s)) {
+          r.force->f_W.x() += f.offset_N;
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kForceNan:
+        if (r.force && Started(f, t_s) && uses == 0) {
+          r.force->f_W.setConstant(std::numeric_limits<double>::quiet_NaN());
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kFingerStall:
+        break;
+    }
+  }
+  // what a frozen sensor repeats: the last reading delivered before the fault began
+  bool camera_frozen = false, force_frozen = false;
+  for (const Fault& f : faults_) {
+    camera_frozen = camera_frozen || (f.kind == Fault::Kind::kCameraFrozen && Active(f, t_s));
+    force_frozen = force_frozen || (f.kind == Fault::Kind::kForceFrozen && Active(f, t_s));
+  }
+  if (r.camera && !camera_frozen) last_camera_ = r.camera;
+  if (r.force && !force_frozen) last_force_ = r.force;
+}
+
+Eigen::Vector3d FaultInjector::ApplyToCommand(double t_s, const Eigen::Vector3d& v_cmd_W) {
+  for (std::size_t i = 0; i < faults_.size(); ++i) {
+    if (faults_[i].kind == Fault::Kind::kFingerStall && Active(faults_[i], t_s)) {
+      ++uses_[i];
+      return Eigen::Vector3d::Zero();
+    }
+  }
+  return v_cmd_W;
+}
+
+}  // namespace oms::sim
