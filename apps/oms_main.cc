@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -502,6 +503,10 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"finger_slip_fraction", r.finger_slip_fraction},
             {"cone_limited_fraction", r.cone_limited_fraction},
             {"camera_outliers_rejected", r.camera_outliers_rejected},
+            {"readings_rejected", r.readings_rejected},
+            {"max_contact_force_N", r.max_contact_force_N},
+            {"force_limit_N", r.force_limit_N},
+            {"max_finger_speed_mps", r.max_finger_speed_mps},
             {"predicted_error_mm", 1e3 * r.feasibility.predicted_error_m},
             {"predicted_error_deg", r.feasibility.predicted_error_rad * kDeg}};
   j["reason"] = r.declined ? json(r.feasibility.reason) : json(nullptr);
@@ -823,6 +828,181 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
   return j;
 }
 
+// oms bench faults (docs/faults.md): every fault kind in seeded control-benchmark pushes of every catalog object; per
+// kind the outcomes, the limit violations and the ride-through rate among the pushes that reach without the fault
+json BenchFaults(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
+                 int threads, const std::string& kinds_text, bool list_trials) {
+  if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
+  std::vector<oms::sim::Fault::Kind> kinds;
+  if (kinds_text.empty()) {
+    kinds = oms::sim::AllFaultKinds();
+  } else {
+    std::size_t from = 0;
+    while (from <= kinds_text.size()) {
+      const std::size_t comma = std::min(kinds_text.find(',', from), kinds_text.size());
+      const std::string name = kinds_text.substr(from, comma - from);
+      const auto k = oms::sim::ParseFaultKind(name);
+      if (!k) {
+        std::string known;
+        for (const auto kk : oms::sim::AllFaultKinds()) known += (known.empty() ? "" : ", ") + std::string(oms::sim::FaultKindName(kk));
+        throw std::invalid_argument("--faults: unknown fault kind '" + name + "' (known: " + known + ")");
+      }
+      kinds.push_back(*k);
+      from = comma + 1;
+    }
+  }
+  const auto kind = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
+  const std::uint64_t s = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1;
+  const CameraCalibrationChoice calibration = CalibrateCameraFor("touch", kind, s);
+  std::vector<std::string> objects;
+  if (object.empty()) {
+    for (const auto& p : oms::models::BuiltinCatalog()) objects.push_back(p.name);
+  } else {
+    objects.push_back(object);
+  }
+  // one job per (object, trial, fault kind or none): the trial's push as the control benchmark draws it, the fault at
+  // a seeded time 1–4 s into the push (a dropout of 1–10 frames)
+  struct Job {
+    std::size_t object = 0;
+    int trial = 0;
+    int kind = -1;  // -1: the baseline push, without the fault
+    oms::sim::ControlledPushRequest q;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    const Instance inst = ResolveInstance(objects[o], BeliefOptions{});
+    for (int i = 0; i < trials; ++i) {
+      const oms::sim::ControlledPushRequest base = BenchTrial(inst, kind, s, i, mismatch, 0, false);
+      oms::sim::Rng rng(s, 0x6661756c7400ULL + static_cast<std::uint64_t>(i));  // "fault" stream per trial
+      const double t_fault = 1.0 + 3.0 * rng.Uniform01();
+      const int frames = 1 + static_cast<int>(10.0 * rng.Uniform01()) % 10;
+      for (int k = -1; k < static_cast<int>(kinds.size()); ++k) {
+        Job job{o, i, k, base};
+        ApplyCameraCalibration(calibration, job.q);
+        if (k >= 0) {
+          oms::sim::Fault f;
+          f.kind = kinds[static_cast<std::size_t>(k)];
+          f.t_s = t_fault;
+          f.frames = frames;
+          f.duration_s = f.kind == oms::sim::Fault::Kind::kCameraFrozen ? 2.0 : 1.0;
+          job.q.faults.push_back(f);
+        }
+        jobs.push_back(std::move(job));
+      }
+    }
+  }
+  std::vector<oms::sim::ControlledPushResult> res(jobs.size());
+  std::vector<std::string> errors(jobs.size());
+  const int n_threads = std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < n_threads; ++t) {
+    pool.emplace_back([&, t] {
+      for (std::size_t i = static_cast<std::size_t>(t); i < jobs.size(); i += static_cast<std::size_t>(n_threads)) {
+        try {
+          res[i] = oms::sim::RunControlledPush(jobs[i].q);
+        } catch (const std::exception& e) {
+          errors[i] = e.what();
+        }
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  // the baseline of each (object, trial)
+  std::map<std::pair<std::size_t, int>, std::size_t> baseline;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (jobs[i].kind < 0) baseline[{jobs[i].object, jobs[i].trial}] = i;
+  }
+  const auto is_safety_stop = [](const std::string& reason) {
+    return reason == "camera_stale" || reason == "force_stale" || reason == "force_limit";
+  };
+  json per_kind = json::object();
+  json list = json::array();
+  int total_violations = 0, total_unhandled = 0;
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    int pushes = 0, completed = 0, stopped_safely = 0, failed = 0, violations = 0, unhandled = 0, applied = 0;
+    int baseline_reached = 0, ridden_through = 0;
+    std::map<std::string, int> reasons;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (jobs[i].kind != static_cast<int>(k)) continue;
+      ++pushes;
+      const auto& r = res[i];
+      const std::size_t b = baseline.at({jobs[i].object, jobs[i].trial});
+      const bool base_ok = errors[b].empty() && res[b].reached;
+      std::string outcome;
+      if (!errors[i].empty() || r.nonfinite_command) {
+        ++unhandled;
+        outcome = "unhandled";
+      } else {
+        // the force limit holds when the truth's force never stays above it for longer than the controller's
+        // reaction (two force readings, 20 ms); the speed limit when the finger never exceeds its speed limit
+        const bool violation = r.force_over_limit_s > 0.02 || r.max_finger_speed_mps > 0.5 + 1e-9;
+        if (violation) ++violations;
+        if (r.faults_applied > 0) ++applied;
+        if (r.reached) {
+          ++completed;
+          outcome = "completed";
+        } else if (is_safety_stop(r.end_reason)) {
+          ++stopped_safely;
+          outcome = "stopped_safely";
+        } else {
+          ++failed;
+          outcome = "failed";
+        }
+        ++reasons[r.declined ? "declined" : r.end_reason];
+      }
+      if (base_ok) {
+        ++baseline_reached;
+        if (outcome == "completed") ++ridden_through;
+      }
+      if (list_trials) {
+        list.push_back({{"object", objects[jobs[i].object]},
+                        {"trial", jobs[i].trial},
+                        {"fault", oms::sim::FaultKindName(kinds[k])},
+                        {"fault_t_s", jobs[i].q.faults.front().t_s},
+                        {"outcome", outcome},
+                        {"end_reason", errors[i].empty() ? json(r.end_reason) : json(errors[i])},
+                        {"baseline_reached", base_ok},
+                        {"final_error_mm", 1e3 * r.final_error_m},
+                        {"final_error_deg", r.final_error_rad * kDeg},
+                        {"max_contact_force_N", r.max_contact_force_N},
+                        {"force_limit_N", r.force_limit_N},
+                        {"readings_rejected", r.readings_rejected}});
+      }
+    }
+    total_violations += violations;
+    total_unhandled += unhandled;
+    json jr = json::object();
+    for (const auto& [reason, count] : reasons) jr[reason] = count;
+    per_kind[oms::sim::FaultKindName(kinds[k])] = {
+        {"pushes", pushes},
+        {"fault_applied", applied},
+        {"completed", completed},
+        {"recovered", ridden_through},
+        {"stopped_safely", stopped_safely},
+        {"failed", failed},
+        {"limit_violations", violations},
+        {"unhandled", unhandled},
+        {"baseline_reached", baseline_reached},
+        {"ride_through_rate", baseline_reached > 0 ? ridden_through / static_cast<double>(baseline_reached) : 0.0},
+        {"end_reasons", jr}};
+  }
+  int baseline_reached_all = 0;
+  for (const auto& [key, i] : baseline) baseline_reached_all += errors[i].empty() && res[i].reached ? 1 : 0;
+  json j = {{"bench", "faults"},
+            {"objects", objects},
+            {"world", std::string(oms::sim::TruthKindName(kind))},
+            {"seed", s},
+            {"trials", trials},
+            {"mismatch", mismatch},
+            {"threads", n_threads},
+            {"baseline_success_rate", baseline_reached_all / static_cast<double>(baseline.size())},
+            {"limit_violations", total_violations},
+            {"unhandled", total_unhandled},
+            {"kinds", per_kind}};
+  if (list_trials) j["trial_results"] = list;
+  return j;
+}
+
 // oms bench fusion: the Kalman filter's fused estimate against believing the camera and predicting in between
 json BenchFusion(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
                  int threads, const std::string& plot_path) {
@@ -1026,9 +1206,9 @@ int main(int argc, char** argv) {
 
   auto* bench = app.add_subcommand("bench", "figures: compare the simulator's truths on standard pushes");
   std::string bench_what;
-  bench->add_option("WHAT", bench_what, "what to measure: truths, control, fusion (the fused estimate vs believing the camera), or monitor (perturbation detection)")
+  bench->add_option("WHAT", bench_what, "what to measure: truths, control, fusion (the fused estimate vs believing the camera), monitor (perturbation detection), or faults (the fault suite)")
       ->required()
-      ->check(CLI::IsMember({"truths", "control", "fusion", "monitor"}));
+      ->check(CLI::IsMember({"truths", "control", "fusion", "monitor", "faults"}));
   std::string bench_object = "ice-tea", bench_world;
   int bench_trials = 100, bench_threads = 0, bench_pokes = 0;
   long long bench_seed = -1;
@@ -1052,7 +1232,11 @@ int main(int argc, char** argv) {
                     "control: rank the planner's passing pushes by their final error plus this times the share of the "
                     "push clipped to the motion cone (default 1; 0: by the final error alone)")
       ->check(CLI::Range(0.0, 100.0));
-  bench->add_flag("--list", bench_list, "control: include every trial's result");
+  bench->add_flag("--list", bench_list, "control, faults: include every trial's result");
+  std::string bench_faults;
+  bench->add_option("--faults", bench_faults, "faults: the fault kinds, comma-separated (default all: camera_dropout, "
+                                              "camera_outlier, camera_nan, camera_frozen, force_frozen, force_stuck, "
+                                              "force_offset, force_nan, finger_stall)");
   bench->add_option("--pokes", bench_pokes, "control: strong pokes (10 mm, 10 deg) per trial, 3 s apart from 6 s (default 0)");
   std::string bench_poke_at = "time";
   bench->add_option("--poke-at", bench_poke_at,
@@ -1167,6 +1351,8 @@ int main(int argc, char** argv) {
                                          bench_model_error, bench_false_alarm)
           : bench_what == "fusion" ? BenchFusion(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                  bench_threads, bench_plot)
+          : bench_what == "faults" ? BenchFaults(object_given ? bench_object : "", bench_trials, bench_world,
+                                                 bench_seed, bench_mismatch, bench_threads, bench_faults, bench_list)
           : bench_what == "control" ? BenchControl(bench_object, bench_trials, bench_world, bench_seed, bench_mismatch,
                                                    bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
                                                    bench_estimator, bench_belief, bench_exact_checks,
