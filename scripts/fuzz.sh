@@ -11,11 +11,11 @@ seconds=${1:-600}
 out=build-fuzz
 mkdir -p "$out/corpus"
 command -v clang++ >/dev/null || { echo "fuzz: clang++ is needed (apt-get install clang libclang-rt-14-dev)" >&2; exit 1; }
-# the parser and what it links: the catalog (for the object names) and its YAML reader
+# the parser and what it links: the catalog and the association map (for the object names), so the models and the
+# mechanics under them, and the YAML reader
 clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
   -Iinclude -Isrc -isystem /usr/include/eigen3 \
-  fuzz/action_language_fuzz.cc src/frontend/action_language.cc src/geometry/pose2.cc \
-  src/models/object_catalog.cc src/models/object_yaml.cc src/models/box_params.cc src/mechanics/coulomb_friction.cc \
+  fuzz/action_language_fuzz.cc src/frontend/action_language.cc src/geometry/*.cc src/mechanics/*.cc src/models/*.cc \
   -lyaml-cpp -o "$out/action_language_fuzz"
 cp -n fuzz/corpus/action_language/* "$out/corpus/" 2>/dev/null || true
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
