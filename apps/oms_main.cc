@@ -725,6 +725,31 @@ oms::sim::ControlledPushRequest BenchTrial(const Instance& inst, oms::sim::Truth
   return q;
 }
 
+// --threads: the given count, or every core
+int BenchThreads(int threads) {
+  return std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+// runs every request on `n_threads` threads (request i on thread i mod n): its result, or the message of what it threw
+void RunPushes(const std::vector<oms::sim::ControlledPushRequest>& reqs, int n_threads,
+               std::vector<oms::sim::ControlledPushResult>& res, std::vector<std::string>& errors) {
+  res.assign(reqs.size(), {});
+  errors.assign(reqs.size(), {});
+  std::vector<std::thread> pool;
+  for (int t = 0; t < n_threads; ++t) {
+    pool.emplace_back([&, t] {
+      for (std::size_t i = static_cast<std::size_t>(t); i < reqs.size(); i += static_cast<std::size_t>(n_threads)) {
+        try {
+          res[i] = oms::sim::RunControlledPush(reqs[i]);
+        } catch (const std::exception& e) {
+          errors[i] = e.what();
+        }
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+}
+
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -756,22 +781,10 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().plan_saturation_weight = plan_saturation_weight;
     ApplyCameraCalibration(calibration, reqs.back());
   }
-  std::vector<oms::sim::ControlledPushResult> res(reqs.size());
-  std::vector<std::string> errors(reqs.size());
-  const int n_threads = std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < n_threads; ++t) {
-    pool.emplace_back([&, t] {
-      for (std::size_t i = static_cast<std::size_t>(t); i < reqs.size(); i += static_cast<std::size_t>(n_threads)) {
-        try {
-          res[i] = oms::sim::RunControlledPush(reqs[i]);
-        } catch (const std::exception& e) {
-          errors[i] = e.what();
-        }
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
+  const int n_threads = BenchThreads(threads);
+  std::vector<oms::sim::ControlledPushResult> res;
+  std::vector<std::string> errors;
+  RunPushes(reqs, n_threads, res, errors);
   int success = 0, declined = 0, failed_run = 0, attempted = 0, declined_but_reached = 0;
   std::vector<double> err_mm, err_deg, dur;
   json list = json::array();
@@ -891,22 +904,12 @@ json BenchFaults(const std::string& object, int trials, const std::string& world
       }
     }
   }
-  std::vector<oms::sim::ControlledPushResult> res(jobs.size());
-  std::vector<std::string> errors(jobs.size());
-  const int n_threads = std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < n_threads; ++t) {
-    pool.emplace_back([&, t] {
-      for (std::size_t i = static_cast<std::size_t>(t); i < jobs.size(); i += static_cast<std::size_t>(n_threads)) {
-        try {
-          res[i] = oms::sim::RunControlledPush(jobs[i].q);
-        } catch (const std::exception& e) {
-          errors[i] = e.what();
-        }
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
+  const int n_threads = BenchThreads(threads);
+  std::vector<oms::sim::ControlledPushRequest> reqs;
+  for (const Job& job : jobs) reqs.push_back(job.q);
+  std::vector<oms::sim::ControlledPushResult> res;
+  std::vector<std::string> errors;
+  RunPushes(reqs, n_threads, res, errors);
   // the baseline of each (object, trial)
   std::map<std::pair<std::size_t, int>, std::size_t> baseline;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
