@@ -62,16 +62,10 @@ json TaskJson(const std::string& sentence, const oms::frontend::ActionTask& t) {
           {"canonical", oms::frontend::CanonicalSentence(t)}};
 }
 
+// the sentence, and how to run a push (`push.object` and `push.to` come from the sentence, `push.from` defaults)
 struct DoOptions {
   std::string sentence;
-  std::string world;
-  std::string from;
-  long long seed = -1;
-  double mismatch = 0.0;
-  std::string log;
-  std::string db;
-  std::string camera_calibration = "touch";
-  long long truth_seed = -1;
+  oms::cli::PushRequest push;
 };
 
 std::string PoseText(const oms::geometry::Pose2& X) {
@@ -108,24 +102,17 @@ json RunDo(const DoOptions& o) {
   json events = json::array();  // alerts grouped per kind, then the outcome
   json outcome;
   if (task.kind == oms::frontend::ActionKind::kTopple) {
-    if (!o.from.empty()) {
+    if (!o.push.from.empty()) {
       throw std::invalid_argument("--from: a topple runs where `oms topple` puts the box; leave --from out");
     }
-    outcome = oms::cli::ToppleReport(task.object, o.world, o.seed, o.log);
+    outcome = oms::cli::ToppleReport(task.object, o.push.world, o.push.seed, o.push.log);
     out["reached"] = outcome.at("toppled").get<bool>();
     out["declined"] = !outcome.at("feasible").get<bool>();
   } else {
-    oms::cli::PushRequest q;
+    oms::cli::PushRequest q = o.push;
     q.object = task.object;
-    q.from = o.from.empty() ? kDefaultStart : o.from;
+    if (q.from.empty()) q.from = kDefaultStart;
     q.to = PoseText(task.Goal(oms::cli::ParsePoseText(q.from, "--from")));
-    q.world = o.world;
-    q.seed = o.seed;
-    q.mismatch = o.mismatch;
-    q.log = o.log;
-    q.db = o.db;
-    q.camera_calibration = o.camera_calibration;
-    q.truth_seed = o.truth_seed;
     outcome = oms::cli::ControlledPushReport(q);
     out["reached"] = outcome.at("reached");
     out["declined"] = outcome.at("declined");
@@ -176,19 +163,19 @@ const bool registered_do = oms::cli::RegisterCommand([](CLI::App& app, bool& as_
                                        "the outcome, and the alerts as events and sentences");
   cmd->add_option("SENTENCE", o->sentence, "e.g. \"push the cereal box 10 cm left and turn it 30 degrees\"")
       ->required();
-  cmd->add_option("--world", o->world, "truth backend (default: exact for a push, mujoco for a topple)")
+  cmd->add_option("--world", o->push.world, "truth backend (default: exact for a push, mujoco for a topple)")
       ->check(CLI::IsMember({"ellipsoid", "exact", "mujoco"}));
-  cmd->add_option("--from", o->from, std::string("the object's pose X,Y,YAW in W before the push [m, m, deg] "
+  cmd->add_option("--from", o->push.from, std::string("the object's pose X,Y,YAW in W before the push [m, m, deg] "
                                                  "(default ") + kDefaultStart + ")");
-  cmd->add_option("--seed", o->seed, "random seed (default 1)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--mismatch", o->mismatch, "perturb each believed parameter by up to ±F, relative (default 0)")
+  cmd->add_option("--seed", o->push.seed, "random seed (default 1)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--mismatch", o->push.mismatch, "perturb each believed parameter by up to ±F, relative (default 0)")
       ->check(CLI::Range(0.0, 0.99));
-  cmd->add_option("--log", o->log, "write the run as JSON Lines to this file");
-  cmd->add_option("--db", o->db, "believe the robot's own measurements stored in this knowledge base");
-  cmd->add_option("--truth-seed", o->truth_seed, "the simulated object is the catalog's drawn ±30 % with a hidden "
+  cmd->add_option("--log", o->push.log, "write the run as JSON Lines to this file");
+  cmd->add_option("--db", o->push.db, "believe the robot's own measurements stored in this knowledge base");
+  cmd->add_option("--truth-seed", o->push.truth_seed, "the simulated object is the catalog's drawn ±30 % with a hidden "
                                                   "centre-of-pressure offset, seeded (as oms push --truth-seed)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--camera-calibration", o->camera_calibration, "touch (default) or none, as for oms push")
+  cmd->add_option("--camera-calibration", o->push.camera_calibration, "touch (default) or none, as for oms push")
       ->check(CLI::IsMember({"none", "touch"}));
   cmd->add_flag("--json", as_json, "print one JSON object");
   return std::pair<CLI::App*, oms::cli::CommandRunner>(cmd, [o] { return RunDo(*o); });
