@@ -2,6 +2,7 @@
 
 // Runs the oms program (OMS_CLI, set by tests/CMakeLists.txt) as a user's script would and captures what it prints.
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace oms::testing {
 
@@ -46,6 +48,15 @@ inline CliRun Oms(const std::string& args) {
   r.err.assign(std::istreambuf_iterator<char>(e), {});
   std::remove(err_file.c_str());
   return r;
+}
+
+/// `oms ARGS` that must succeed and print exactly one JSON object on one line, and nothing on stderr: the object.
+inline nlohmann::json OmsJson(const std::string& args) {
+  const CliRun r = Oms(args);
+  EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  return nlohmann::json::parse(r.out);
 }
 
 }  // namespace oms::testing

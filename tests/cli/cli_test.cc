@@ -23,14 +23,7 @@ using oms::testing::CliRun;
 using oms::testing::Oms;
 using oms::testing::Scratch;
 
-json Json(const std::string& args) {
-  const CliRun r = Oms(args);
-  EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
-  EXPECT_EQ(r.err, "");
-  // exactly one JSON object, on one line
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
-  return json::parse(r.out);
-}
+json Json(const std::string& args) { return oms::testing::OmsJson(args); }
 
 TEST(Cli, DescribeHasTheContractFields) {
   const json j = Json("describe ice-tea --json");
