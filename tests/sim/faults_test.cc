@@ -202,6 +202,26 @@ TEST(FaultsInAPush, AFrozenCameraOrForceSensorStopsThePushSafely) {
   }
 }
 
+// a limit below what the push needs (ice tea slides at about 1.2 N): the planner's own-model runs hit it too, so
+// the goal is declined; pushed anyway, the task stops at the limit and retreats, and the truth's force stays above
+// it no longer than the reaction the fault suite allows (20 ms)
+TEST(FaultsInAPush, TheForceLimitStopsAPushThatNeedsMore) {
+  ControlledPushRequest q = MainJob();
+  q.max_force_N = 0.6;
+  q.run_declined = true;
+  const ControlledPushResult r = RunControlledPush(q);
+  EXPECT_TRUE(r.declined);
+  EXPECT_EQ(r.end_reason, "force_limit");
+  EXPECT_FALSE(r.reached);
+  EXPECT_DOUBLE_EQ(r.force_limit_N, 0.6);
+  EXPECT_GT(r.max_contact_force_N, 0.6);
+  EXPECT_LE(r.force_over_limit_s, 0.02);
+  // without the fault or the low limit, the same push stays under the default limit all along
+  const ControlledPushResult clean = RunControlledPush(MainJob());
+  EXPECT_EQ(clean.force_over_limit_s, 0.0);
+  EXPECT_LT(clean.max_contact_force_N, clean.force_limit_N);
+}
+
 TEST(ForceLimit, TwiceTheSlidingForceWithTwoNewtonsAtLeast) {
   const auto tea = *models::FindCatalogObject("ice-tea");
   EXPECT_DOUBLE_EQ(ForceLimit(tea), 2.0 * tea.mu_table.mu_static * tea.weight_N());
