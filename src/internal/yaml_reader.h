@@ -22,7 +22,10 @@ class YamlReader {
  public:
   explicit YamlReader(std::string_view source) : source_(source) {}
 
-  [[noreturn]] void Fail(const std::string& what) const { throw std::invalid_argument(source_ + ": " + what); }
+  /// Throws "<source>: <what>", made one line (the message may quote the input).
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw std::invalid_argument(OneLine(source_ + ": " + what));
+  }
 
   /// Parses a whole document and requires a mapping at its root.
   YAML::Node LoadMapping(std::string_view text, const std::string& what) const {

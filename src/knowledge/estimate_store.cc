@@ -54,7 +54,8 @@ constexpr std::array<Column, 8> kColumns = {{{"id", "INTEGER"},
                                              {"seed", "INTEGER"}}};
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
-  throw std::runtime_error("knowledge base '" + path + "': " + what);
+  // one line, whatever SQLite says (quick_check lists its findings on lines) or the file's names hold
+  throw std::runtime_error(internal::OneLine("knowledge base '" + path + "': " + what));
 }
 
 // one line for an SQLite failure, by its primary result code
@@ -131,15 +132,17 @@ std::int64_t ReadPragmaInt(sqlite3* db, const char* sql, const std::string& path
   return s.Int64(0);
 }
 
-std::string QuickCheckOf(sqlite3* db, const std::string& path) {
-  Statement s(db, "PRAGMA quick_check", path);
+// PRAGMA quick_check or integrity_check ("quick_check", "integrity_check"): "ok", or the first finding
+std::string CheckOf(sqlite3* db, const std::string& path, const std::string& pragma) {
+  const std::string sql = "PRAGMA " + pragma;
+  Statement s(db, sql.c_str(), path);
   std::string first;
   int findings = 0;
   while (s.Step()) {
     if (findings++ == 0) first = s.Text(0);
   }
   if (findings == 1 && first == "ok") return "ok";
-  if (findings == 0) return "quick_check returned nothing";
+  if (findings == 0) return pragma + " returned nothing";
   return findings > 1 ? first + " (and " + std::to_string(findings - 1) + " more)" : first;
 }
 
@@ -266,8 +269,10 @@ struct EstimateStore::Impl {
     const std::int64_t user_version = ReadPragmaInt(db, "PRAGMA user_version", path);
     const std::int64_t application_id = ReadPragmaInt(db, "PRAGMA application_id", path);
     const std::int64_t objects = ReadPragmaInt(db, "SELECT count(*) FROM sqlite_master", path);
-    const std::string check = QuickCheckOf(db, path);
-    if (check != "ok") Fail(path, "is corrupt: quick_check says " + check + " (file left unchanged)");
+    // the full check, not quick_check: that one misses an index that disagrees with its table (the fuzzer's find:
+    // a row saved and committed did not read back). Milliseconds for a knowledge base's few thousand rows
+    const std::string check = CheckOf(db, path, "integrity_check");
+    if (check != "ok") Fail(path, "is corrupt: integrity_check says " + check + " (file left unchanged)");
     if (sqlite3_db_readonly(db, "main") == 1) Fail(path, "is read-only (the store needs to write)");
 
     const bool fresh = user_version == 0 && application_id == 0 && objects == 0;
@@ -422,7 +427,7 @@ std::vector<std::string> EstimateStore::Instances() const {
 
 std::string EstimateStore::QuickCheck() const {
   if (!impl_) throw std::logic_error("EstimateStore used after a move");
-  return QuickCheckOf(impl_->db, impl_->path);
+  return CheckOf(impl_->db, impl_->path, "quick_check");
 }
 
 const std::string& EstimateStore::path() const {

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <variant>
 
+#include "internal/format.h"
+
 namespace oms::sim {
 
 namespace {
@@ -186,7 +188,9 @@ std::string LogHeader::String(const std::string& key, const std::string& fallbac
   return it == strings.end() ? fallback : it->second;
 }
 
-SimLog ReadSimLog(std::istream& in, const std::string& source, bool include_truth) {
+namespace {
+
+SimLog ReadSimLogLines(std::istream& in, const std::string& source, bool include_truth) {
   SimLog log;
   log.source = source;
   std::string line;
@@ -263,6 +267,17 @@ SimLog ReadSimLog(std::istream& in, const std::string& source, bool include_trut
   }
   if (!have_header) throw std::runtime_error(source + ": empty log (no header record)");
   return log;
+}
+
+}  // namespace
+
+SimLog ReadSimLog(std::istream& in, const std::string& source, bool include_truth) {
+  try {
+    return ReadSimLogLines(in, source, include_truth);
+  } catch (const std::runtime_error& e) {
+    // the message quotes the line: keep it the one line the programs promise
+    throw std::runtime_error(internal::OneLine(e.what()));
+  }
 }
 
 SimLog ReadSimLogFile(const std::string& path, bool include_truth) {

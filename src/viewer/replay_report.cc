@@ -17,6 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "internal/format.h"
+
 namespace oms::viewer {
 namespace {
 
@@ -266,7 +268,9 @@ const std::vector<double>& ReplayStream::Column(std::string_view field) const {
   throw std::invalid_argument("replay stream has no field '" + std::string(field) + "'");
 }
 
-ReplayLog ReadReplayLog(std::istream& in, const std::string& source) {
+namespace {
+
+ReplayLog ReadReplayLogLines(std::istream& in, const std::string& source) {
   ReplayLog log;
   log.truth = EmptyStream(TruthSpec());
   log.force = EmptyStream(ForceSpec());
@@ -350,6 +354,17 @@ ReplayLog ReadReplayLog(std::istream& in, const std::string& source) {
   }
   if (!have_header) throw std::runtime_error(source + ": empty log (no header record)");
   return log;
+}
+
+}  // namespace
+
+ReplayLog ReadReplayLog(std::istream& in, const std::string& source) {
+  try {
+    return ReadReplayLogLines(in, source);
+  } catch (const std::runtime_error& e) {
+    // the message quotes the line: keep it the one line the programs promise
+    throw std::runtime_error(internal::OneLine(e.what()));
+  }
 }
 
 ReplayLog ReadReplayLogFile(const std::string& path) {

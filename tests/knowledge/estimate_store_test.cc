@@ -253,6 +253,14 @@ TEST_F(EstimateStoreTest, NonDatabaseAndCorruptFilesAreRefusedAndLeftByteIdentic
       {"two_pages.sqlite", real.substr(0, 2 * 4096), "is corrupt"},
       {"header_only.sqlite", real.substr(0, 100), "is corrupt"},
       {"scribbled.sqlite", scribbled, "is corrupt"},
+      // the fuzzer's finds: the check answers on several lines, and the message stays one; an index that disagrees
+      // with its table, which quick_check does not see (a committed row did not read back)
+      {"found_quick_check_lines.db",
+       ReadBytes(std::string(OMS_SOURCE_DIR) + "/fuzz/corpus/estimate_store/found_quick_check_lines.db"),
+       "is corrupt: integrity_check says *** in database main ***\\n"},
+      {"found_index_disagrees.db",
+       ReadBytes(std::string(OMS_SOURCE_DIR) + "/fuzz/corpus/estimate_store/found_index_disagrees.db"),
+       "is corrupt: integrity_check says"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);

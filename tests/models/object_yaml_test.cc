@@ -1,5 +1,7 @@
 #include "oms/models/object_yaml.h"
 
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +29,12 @@ std::string ErrorOf(const std::string& text) {
     return e.what();
   }
   return "<no error>";
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << path;
+  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
@@ -82,6 +90,10 @@ TEST(ObjectYaml, EachBadFileNamesTheProblem) {
       {"just a sentence", "expected a mapping"},
       {"", "expected a mapping"},
       {std::string("\x01\x02\xff\xfe garbage\x7f", 12), "obj.yaml"},
+      // a message that quotes the input stays one line: control characters are written as escapes
+      {book + "\"a\\nb\": 1\n", "unknown field 'a\\nb'"},
+      {ReadFile(std::string(OMS_SOURCE_DIR) + "/fuzz/corpus/object_yaml/found_newline_in_error.yaml"),
+       "unknown escape character: \\n"},
   };
   for (const auto& c : cases) {
     const std::string err = ErrorOf(c.text);

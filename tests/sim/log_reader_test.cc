@@ -9,6 +9,7 @@
 #include "oms/sim/jsonl_log.h"
 #include "oms/sim/scenario.h"
 #include "oms/sim/world.h"
+#include "oms/viewer/replay_report.h"
 
 namespace oms::sim {
 namespace {
@@ -124,6 +125,31 @@ TEST(LogReaderTest, AGarbledLineIsAnErrorWithItsLineNumber) {
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()).rfind("bad.jsonl:3: not a JSON object (", 0), 0u) << e.what();
+  }
+}
+
+// a line the readers quote in their message may hold any bytes: the message stays one line (the fuzzer's find,
+// fuzz/corpus/oms_log/found_carriage_return_in_error.jsonl: a header with a carriage return and NULs)
+TEST(LogReaderTest, AnErrorQuotingAGarbledLineIsOneLine) {
+  const std::string path = std::string(OMS_SOURCE_DIR) + "/fuzz/corpus/oms_log/found_carriage_return_in_error.jsonl";
+  for (const bool viewer : {false, true}) {
+    SCOPED_TRACE(viewer ? "viewer::ReadReplayLogFile" : "ReadSimLogFile");
+    try {
+      if (viewer) {
+        viewer::ReadReplayLogFile(path);
+      } else {
+        ReadSimLogFile(path);
+      }
+      FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind(path + ":1: not a JSON object", 0), 0u) << m;
+      EXPECT_EQ(m.find_first_of(std::string("\n\r\0", 3)), std::string::npos) << m;
+      // the viewer's reader quotes the line: its carriage return is written as an escape
+      if (viewer) {
+        EXPECT_NE(m.find("\\r"), std::string::npos) << m;
+      }
+    }
   }
 }
 
