@@ -1,7 +1,9 @@
 #include "oms/prediction/mit_push_file.h"
 
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 #include <hdf5.h>
 
@@ -19,6 +21,12 @@ class Handle {
   }
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  /// Closes now, for a caller that must know the close (the last write) succeeded.
+  herr_t Close() {
+    const herr_t status = id_ >= 0 ? close_(id_) : 0;
+    id_ = -1;
+    return status;
+  }
 
  private:
   hid_t id_;
@@ -28,6 +36,10 @@ class Handle {
 // the HDF5 library prints a stack of diagnostics to stderr on every failed call unless told not to; the CLI's
 // contract is one error line, so the automatic printer is switched off (process-wide, idempotent)
 void SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+// ten million rows: 11 hours at 250 Hz, 320 MB of doubles (a compressed dataset can hold more than its file's
+// size). The MIT recordings have a few thousand
+constexpr hsize_t kMaxRecordedRows = 10'000'000;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
   throw std::runtime_error(path + ": " + what);
@@ -48,9 +60,25 @@ RecordedStream ReadStream(hid_t file, const std::string& path, const char* name)
   if (dims[1] != 4) {
     Fail(path, std::string("dataset '") + name + "' has " + std::to_string(dims[1]) + " columns, expected 4");
   }
+  // a damaged header can claim any size: more rows than a recording could have is refused before anything is
+  // allocated for them
+  if (dims[0] > kMaxRecordedRows) {
+    Fail(path, std::string("dataset '") + name + "' claims " + std::to_string(dims[0]) + " rows, more than " +
+                   std::to_string(kMaxRecordedRows) + " (file corrupt?)");
+  }
   const Handle type(H5Dget_type(dataset.get()), H5Tclose);
   if (!type.valid() || (H5Tget_class(type.get()) != H5T_FLOAT && H5Tget_class(type.get()) != H5T_INTEGER)) {
     Fail(path, std::string("dataset '") + name + "' does not hold numbers");
+  }
+  // … and an uncompressed dataset must be in the file whole: HDF5 would fill the rest with zeros, and slowly
+  const Handle plist(H5Dget_create_plist(dataset.get()), H5Pclose);
+  if (plist.valid() && H5Pget_nfilters(plist.get()) == 0) {
+    const hsize_t needed = dims[0] * dims[1] * static_cast<hsize_t>(H5Tget_size(type.get()));
+    hsize_t file_size = 0;
+    if (H5Fget_filesize(file, &file_size) < 0 || H5Dget_storage_size(dataset.get()) < needed || file_size < needed) {
+      Fail(path, std::string("dataset '") + name + "' claims " + std::to_string(dims[0]) +
+                     " rows, more than the file holds (file truncated or corrupt?)");
+    }
   }
   RecordedStream out(static_cast<Eigen::Index>(dims[0]), 4);
   // the library converts any stored numeric type to native doubles; a truncated file fails here
@@ -93,12 +121,23 @@ MitPushFile ReadMitPushFile(const std::string& path) {
 
 void WriteMitPushFile(const std::string& path, const MitPushFile& data) {
   SilenceHdf5();
-  const Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (!file.valid()) Fail(path, "cannot create the file");
-  WriteStream(file.get(), path, "tip_pose", data.tip_pose);
-  WriteStream(file.get(), path, "object_pose", data.object_pose);
-  if (data.ft_wrench.rows() > 0) WriteStream(file.get(), path, "ft_wrench", data.ft_wrench);
-  if (H5Fflush(file.get(), H5F_SCOPE_LOCAL) < 0) Fail(path, "cannot flush the file");
+  // written whole to a side file, then renamed over `path`: a failed or killed write never leaves half a file there
+  const std::string partial = path + ".partial";
+  try {
+    Handle file(H5Fcreate(partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) Fail(path, "cannot create the file (" + partial + ")");
+    WriteStream(file.get(), path, "tip_pose", data.tip_pose);
+    WriteStream(file.get(), path, "object_pose", data.object_pose);
+    if (data.ft_wrench.rows() > 0) WriteStream(file.get(), path, "ft_wrench", data.ft_wrench);
+    if (H5Fflush(file.get(), H5F_SCOPE_LOCAL) < 0 || file.Close() < 0) Fail(path, "cannot write the file (disk full?)");
+    std::error_code ec;
+    std::filesystem::rename(partial, path, ec);
+    if (ec) Fail(path, "cannot replace the file: " + ec.message());
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw;
+  }
 }
 
 CleanedStream CleanStream(const RecordedStream& stream, const std::string& what, double max_dropped_fraction,

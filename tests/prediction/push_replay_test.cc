@@ -3,9 +3,11 @@
 #include "oms/prediction/push_replay.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <string>
@@ -339,6 +341,74 @@ TEST(push_replay_files, BrokenFilesGetAnErrorAndTheOthersStillRun) {
     }
   }
   std::filesystem::remove_all(std::filesystem::path(good_path).parent_path());
+}
+
+// a write goes to PATH.partial and is renamed: the file is replaced whole, and a write that fails leaves the old file
+// byte for byte and no side file
+TEST(push_replay_files, AWriteReplacesTheFileWholeOrLeavesItAsItWas) {
+  const Pose2 X_WO0(0.3, 0.0, 0.0);
+  const Eigen::Vector2d from(0.3 - kSide / 2 - kRadius, 0.0);
+  MitPushFile a = AsMitFile(StraightPush(from, from + Eigen::Vector2d(0.02, 0), X_WO0, Pose2(0.32, 0, 0)));
+  const std::string path = Scratch("atomic.h5");
+  WriteMitPushFile(path, a);
+  MitPushFile b = a;
+  b.object_pose(0, 1) += 0.5;
+  WriteMitPushFile(path, b);  // over the first
+  EXPECT_EQ(ReadMitPushFile(path).object_pose, b.object_pose);
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  const auto bytes = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  const std::string before = bytes(path);
+  // the side file cannot be created (a directory is in its place): the write fails and the file stays as it was
+  std::filesystem::create_directory(path + ".partial");
+  EXPECT_THAT([&] { WriteMitPushFile(path, a); },
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr(path + ": cannot create the file")));
+  EXPECT_EQ(bytes(path), before);
+  std::filesystem::remove(path + ".partial");
+  // nowhere to write: one error naming the file, nothing left behind
+  const std::string nowhere = Scratch("no_such_dir/x.h5");
+  EXPECT_THROW(WriteMitPushFile(nowhere, a), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(nowhere + ".partial"));
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+}
+
+// a damaged header that claims more rows than the file holds (the fuzzer's find: HDF5 took seconds to fill millions
+// of missing rows with zeros) is refused before anything is read. Made here by rewriting the stored dimensions of
+// `object_pose`, 10 × 4, as 1 000 000 × 4
+TEST(push_replay_files, ADatasetClaimingMoreRowsThanTheFileHoldsIsRefused) {
+  MitPushFile f;
+  f.tip_pose.resize(12, 4);
+  f.object_pose.resize(10, 4);
+  for (Eigen::Index i = 0; i < 12; ++i) f.tip_pose.row(i) << 0.004 * i, 0.1, 0.02, 0.0;
+  for (Eigen::Index i = 0; i < 10; ++i) f.object_pose.row(i) << 0.005 * i, 0.15, 0.0, 0.0;
+  const std::string path = Scratch("claims_rows.h5");
+  WriteMitPushFile(path, f);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // the dataspace message stores the dimensions as little-endian 64-bit integers, one after the other
+  const auto dims = [](std::uint64_t rows) {
+    std::string d(16, '\0');
+    for (int b = 0; b < 8; ++b) d[static_cast<std::size_t>(b)] = static_cast<char>((rows >> (8 * b)) & 0xff);
+    d[8] = 4;
+    return d;
+  };
+  // (the maximum dimensions, when stored, follow in the same form)
+  int replaced = 0;
+  for (std::size_t at = bytes.find(dims(10)); at != std::string::npos; at = bytes.find(dims(10), at + 16)) {
+    bytes.replace(at, 16, dims(1'000'000));
+    ++replaced;
+  }
+  ASSERT_GE(replaced, 1);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_THAT([&] { ReadMitPushFile(path); },
+              ::testing::ThrowsMessage<std::runtime_error>(
+                  HasSubstr(path + ": dataset 'object_pose' claims 1000000 rows, more than the file holds")));
+  std::filesystem::remove(path);
 }
 
 TEST(push_replay_files, RealRect1PushIsPredictedWithinTheStatedBound) {

@@ -23,11 +23,13 @@ struct MitPushFile {
 /// library's own error printing silenced. No value is checked here beyond the shape (see CleanStream);
 /// every HDF5 handle is closed on every path.
 /// @throws std::runtime_error naming the file and the dataset if the file cannot be opened as HDF5 (missing,
-///         truncated, not HDF5), a pose dataset is missing, a dataset is not a 2-D array of N×4 numbers, or a read
-///         fails.
+///         truncated, not HDF5), a pose dataset is missing, a dataset is not a 2-D array of N×4 numbers, claims more
+///         rows than the file holds (uncompressed) or more than 10 million (a damaged header; nothing is allocated
+///         for them), or a read fails.
 MitPushFile ReadMitPushFile(const std::string& path);
 
-/// Writes the datasets in the same layout (float64, N×4; `ft_wrench` only if non-empty), replacing the file.
+/// Writes the datasets in the same layout (float64, N×4; `ft_wrench` only if non-empty), replacing the file: whole,
+/// to PATH.partial first, then renamed (a failed or killed write leaves the old file or none, never half of one).
 /// Used to convert other recordings to this format and to build test inputs.
 /// @throws std::runtime_error if the file cannot be created or written.
 void WriteMitPushFile(const std::string& path, const MitPushFile& file);
