@@ -1,6 +1,7 @@
 // The oms command-line program: a thin layer over the library. Every subcommand builds one JSON object; with --json
 // it is printed as JSON on stdout, otherwise as `key: value` lines. Errors: one line on stderr, exit 1 (bad input)
 // or 2 (bad usage).
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 #include <algorithm>
 
@@ -481,6 +484,31 @@ oms::geometry::Pose2 ParsePose(const std::string& text, const char* flag) {
   return {v[0], v[1], v[2] / kDeg};
 }
 
+// "XMIN,XMAX,YMIN,YMAX" [m] in W, a non-empty rectangle
+std::pair<Eigen::Vector2d, Eigen::Vector2d> ParseWorkspace(const std::string& text) {
+  std::array<double, 4> v{};
+  std::size_t pos = 0;
+  bool ok = true;
+  for (int i = 0; i < 4 && ok; ++i) {
+    const std::size_t end = text.find(',', pos);
+    const std::string part = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    std::size_t used = 0;
+    try {
+      v[static_cast<std::size_t>(i)] = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    ok = used > 0 && used == part.size() && std::isfinite(v[static_cast<std::size_t>(i)]) &&
+         (i < 3) == (end != std::string::npos);
+    pos = end + 1;
+  }
+  if (!ok || !(v[0] < v[1]) || !(v[2] < v[3])) {
+    throw std::invalid_argument("--workspace: expected XMIN,XMAX,YMIN,YMAX in metres with XMIN < XMAX and YMIN < YMAX, "
+                                "got '" + text + "'");
+  }
+  return {Eigen::Vector2d(v[0], v[2]), Eigen::Vector2d(v[1], v[3])};
+}
+
 json PoseJson(const oms::geometry::Pose2& X) {
   return {{"x_m", X.x()}, {"y_m", X.y()}, {"yaw_deg", X.theta() * kDeg}};
 }
@@ -507,6 +535,9 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"max_contact_force_N", r.max_contact_force_N},
             {"force_limit_N", r.force_limit_N},
             {"max_finger_speed_mps", r.max_finger_speed_mps},
+            {"workspace_m", {{"x_min", q.workspace_min_W_m.x()}, {"x_max", q.workspace_max_W_m.x()},
+                             {"y_min", q.workspace_min_W_m.y()}, {"y_max", q.workspace_max_W_m.y()}}},
+            {"workspace_exceeded_m", r.workspace_exceeded_m},
             {"predicted_error_mm", 1e3 * r.feasibility.predicted_error_m},
             {"predicted_error_deg", r.feasibility.predicted_error_rad * kDeg}};
   j["reason"] = r.declined ? json(r.feasibility.reason) : json(nullptr);
@@ -622,8 +653,9 @@ json ControlledPush(const std::string& object, const std::string& from, const st
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
                     bool arm, bool impedance, const std::string& estimator, const BeliefOptions& belief,
                     const std::string& html, int plan_exact_checks, double plan_saturation_weight,
-                    const std::string& camera_calibration) {
+                    const std::string& camera_calibration, const std::string& workspace = "") {
   oms::sim::ControlledPushRequest q;
+  if (!workspace.empty()) std::tie(q.workspace_min_W_m, q.workspace_max_W_m) = ParseWorkspace(workspace);
   q.plan_exact_checks = plan_exact_checks;
   q.plan_saturation_weight = plan_saturation_weight;
   q.task.estimator = oms::control::ParsePoseEstimator(estimator);
@@ -897,7 +929,9 @@ json BenchFaults(const std::string& object, int trials, const std::string& world
           f.kind = kinds[static_cast<std::size_t>(k)];
           f.t_s = t_fault;
           f.frames = frames;
-          f.duration_s = f.kind == oms::sim::Fault::Kind::kCameraFrozen ? 2.0 : 1.0;
+          f.duration_s = f.kind == oms::sim::Fault::Kind::kCameraFrozen || f.kind == oms::sim::Fault::Kind::kObjectStuck
+                             ? 2.0
+                             : 1.0;
           job.q.faults.push_back(f);
         }
         jobs.push_back(std::move(job));
@@ -916,7 +950,7 @@ json BenchFaults(const std::string& object, int trials, const std::string& world
     if (jobs[i].kind < 0) baseline[{jobs[i].object, jobs[i].trial}] = i;
   }
   const auto is_safety_stop = [](const std::string& reason) {
-    return reason == "camera_stale" || reason == "force_stale" || reason == "force_limit";
+    return reason == "camera_stale" || reason == "force_stale" || reason == "finger_stale" || reason == "force_limit";
   };
   json per_kind = json::object();
   json list = json::array();
@@ -938,7 +972,8 @@ json BenchFaults(const std::string& object, int trials, const std::string& world
       } else {
         // the force limit holds when the truth's force never stays above it for longer than the controller's
         // reaction (two force readings, 20 ms); the speed limit when the finger never exceeds its speed limit
-        const bool violation = r.force_over_limit_s > 0.02 || r.max_finger_speed_mps > 0.5 + 1e-9;
+        const bool violation =
+            r.force_over_limit_s > 0.02 || r.max_finger_speed_mps > 0.5 + 1e-9 || r.workspace_exceeded_m > 0.0;
         if (violation) ++violations;
         if (r.faults_applied > 0) ++applied;
         if (r.reached) {
@@ -1191,6 +1226,10 @@ int main(int argc, char** argv) {
                    "with --from/--to: touch (first calibrate the camera by touching the robot's calibration box; the "
                    "default) or none (the estimators learn the camera's calibration error during the push only)")
       ->check(CLI::IsMember({"none", "touch"}));
+  std::string push_workspace;
+  push->add_option("--workspace", push_workspace,
+                   "with --from/--to: the finger's workspace XMIN,XMAX,YMIN,YMAX in W [m] (default 0,1.6,-1.2,1.2): "
+                   "the push stops before the finger leaves it, and the planner declines a goal whose push would");
   std::string push_estimator = "filter";
   push->add_option("--estimator", push_estimator, "with --from/--to: the pose estimate the law runs on: tracker (complementary filter), filter (Kalman fusion) or camera (believe each frame, predict in between)")
       ->check(CLI::IsMember({"tracker", "filter", "camera"}));
@@ -1239,7 +1278,8 @@ int main(int argc, char** argv) {
   std::string bench_faults;
   bench->add_option("--faults", bench_faults, "faults: the fault kinds, comma-separated (default all: camera_dropout, "
                                               "camera_outlier, camera_nan, camera_frozen, force_frozen, force_stuck, "
-                                              "force_offset, force_nan, finger_stall)");
+                                              "force_offset, force_nan, finger_stall, camera_clock_jump, finger_frozen, "
+                                              "finger_pushed, object_stuck, object_taken)");
   bench->add_option("--pokes", bench_pokes, "control: strong pokes (10 mm, 10 deg) per trial, 3 s apart from 6 s (default 0)");
   std::string bench_poke_at = "time";
   bench->add_option("--poke-at", bench_poke_at,
@@ -1390,7 +1430,7 @@ int main(int argc, char** argv) {
         if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
                              push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks,
-                             push_saturation_weight, push_camera_calibration);
+                             push_saturation_weight, push_camera_calibration, push_workspace);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

@@ -295,11 +295,26 @@ Eigen::Vector2d PushTask::DetourVelocity(const geometry::Pose2& X, const Eigen::
 }
 
 Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReading>& force,
-                                 const std::optional<sim::FingerReading>& finger,
+                                 const std::optional<sim::FingerReading>& finger_in,
                                  const std::optional<sim::CameraReading>& camera) {
   const double dt = std::max(0.0, t_s - last_t_);
   last_t_ = t_s;
-  if (finger && finger->p_WF.allFinite() && finger->v_WF.allFinite()) {
+  // a finger reading is used when it is finite and its sequence advances (a frozen sensor repeats it); a reading
+  // not used is as if none had come
+  std::optional<sim::FingerReading> finger;
+  if (finger_in) {
+    const bool finite = finger_in->p_WF.allFinite() && finger_in->v_WF.allFinite();
+    const bool advances = !have_finger_sequence_ || finger_in->sequence > last_finger_sequence_;
+    if (finite && advances) {
+      finger = finger_in;
+      last_finger_sequence_ = finger_in->sequence;
+      have_finger_sequence_ = true;
+      last_finger_fresh_s_ = t_s;
+    } else {
+      ++readings_rejected_;
+    }
+  }
+  if (finger) {
     p_WF_ = finger->p_WF;
     v_WF_ = finger->v_WF;
     have_finger_ = true;
@@ -342,10 +357,11 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     touching_ = force_N_.head<2>().norm() > params_.touch_force_N;
     if (touching_) last_touch_s_ = t_s;
   }
-  // a camera frame is used when its pose and stamp are finite and it is newer than the last one used (a frozen
-  // camera repeats its stamp)
+  // a camera frame is used when its pose and stamp are finite, it is newer than the last one used (a frozen
+  // camera repeats its stamp, a clock that jumped back gives older ones) and not from the future (a clock that
+  // jumped ahead)
   const bool camera_ok = camera && std::isfinite(camera->stamp_s) && camera->X_WO.vector().allFinite() &&
-                         camera->stamp_s > last_camera_stamp_s_;
+                         camera->stamp_s > last_camera_stamp_s_ && camera->stamp_s <= t_s + params_.max_camera_lead_s;
   if (camera && !camera_ok) ++readings_rejected_;
   if (camera_ok) {
     last_camera_stamp_s_ = camera->stamp_s;
@@ -379,6 +395,13 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
   const bool near_object =
       phase_ == TaskPhase::kApproach || phase_ == TaskPhase::kPush || phase_ == TaskPhase::kBackOff;
   if (near_object) {
+    if (t_s - last_finger_fresh_s_ > params_.finger_watchdog_s) {
+      // no retreat: it would be a move blind to where the finger is
+      Finish("finger_stale", t_s);
+      phase_ = TaskPhase::kDone;
+      command_.setZero();
+      return command_;
+    }
     if (t_s - last_camera_accept_s_ > params_.camera_watchdog_s) {
       Finish("camera_stale", t_s);
     } else if (t_s - last_force_fresh_s_ > params_.force_watchdog_s) {
@@ -525,11 +548,23 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         phase_ = TaskPhase::kDone;
         break;
       }
-      command_.head<2>() = retreat_dir_W_ * params_.approach_speed_mps * 2.0;
+      // off an object pressed too hard at once: the finger's lag would keep pressing while a slow retreat builds up
+      command_.head<2>() = retreat_dir_W_ * (end_reason_ == "force_limit" ? params_.force_limit_retreat_speed_mps
+                                                                          : params_.approach_speed_mps * 2.0);
       break;
     }
     case TaskPhase::kDone:
       break;
+  }
+  // the workspace: a command that would carry the finger out of it soon stops the finger where it is
+  if (phase_ != TaskPhase::kDone && have_finger_) {
+    const Eigen::Vector2d next = p_WF_.head<2>() + params_.workspace_lookahead_s * command_.head<2>();
+    if ((next.array() < params_.workspace_min_W_m.array()).any() ||
+        (next.array() > params_.workspace_max_W_m.array()).any()) {
+      if (phase_ != TaskPhase::kRetreat) Finish("workspace_limit", t_s);
+      phase_ = TaskPhase::kDone;
+      command_.setZero();
+    }
   }
   return command_;
 }

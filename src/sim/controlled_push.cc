@@ -117,6 +117,8 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     };
   }
   task_params.max_force_N = q.max_force_N > 0.0 ? q.max_force_N : ForceLimit(q.believed);
+  task_params.workspace_min_W_m = q.workspace_min_W_m;
+  task_params.workspace_max_W_m = q.workspace_max_W_m;
   control::PushTask task(believed, q.goal * X_OtOb, task_params);
   FaultInjector faults(q.faults, q.seed);
   // the log's header names the goal (a replay draws it)
@@ -160,12 +162,16 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     if (task.phase() == control::TaskPhase::kPush) faults.StartPush(world.time());
     const Eigen::Vector3d v_cmd = faults.ApplyToCommand(world.time(), v_task.allFinite() ? v_task
                                                                                          : Eigen::Vector3d::Zero());
+    faults.ApplyToWorld(world.time(), world);
     readings = step_world(v_cmd);
     faults.ApplyToReadings(world.time(), readings);
     // safety figures from the truth
     const double f_truth = world.truth().f_W.head<2>().norm();
     out.max_contact_force_N = std::max(out.max_contact_force_N, f_truth);
     out.max_finger_speed_mps = std::max(out.max_finger_speed_mps, world.finger().v_WF.head<2>().norm());
+    const Eigen::Vector2d p_WF = world.finger().p_WF.head<2>();
+    const Eigen::Vector2d outside = (q.workspace_min_W_m - p_WF).cwiseMax(p_WF - q.workspace_max_W_m).cwiseMax(0.0);
+    out.workspace_exceeded_m = std::max(out.workspace_exceeded_m, outside.norm());
     if (f_truth > task_params.max_force_N) {
       if (over_limit_since < 0.0) over_limit_since = world.time();
       out.force_over_limit_s = std::max(out.force_over_limit_s, world.time() - over_limit_since);

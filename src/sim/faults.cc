@@ -24,6 +24,11 @@ const char* FaultKindName(Fault::Kind kind) {
     case Fault::Kind::kForceOffset: return "force_offset";
     case Fault::Kind::kForceNan: return "force_nan";
     case Fault::Kind::kFingerStall: return "finger_stall";
+    case Fault::Kind::kCameraClockJump: return "camera_clock_jump";
+    case Fault::Kind::kFingerFrozen: return "finger_frozen";
+    case Fault::Kind::kFingerPushed: return "finger_pushed";
+    case Fault::Kind::kObjectStuck: return "object_stuck";
+    case Fault::Kind::kObjectTaken: return "object_taken";
   }
   return "?";
 }
@@ -32,7 +37,9 @@ const std::vector<Fault::Kind>& AllFaultKinds() {
   static const std::vector<Fault::Kind> kinds = {
       Fault::Kind::kCameraDropout, Fault::Kind::kCameraOutlier, Fault::Kind::kCameraNan,
       Fault::Kind::kCameraFrozen,  Fault::Kind::kForceFrozen,   Fault::Kind::kForceStuck,
-      Fault::Kind::kForceOffset,   Fault::Kind::kForceNan,      Fault::Kind::kFingerStall};
+      Fault::Kind::kForceOffset,   Fault::Kind::kForceNan,      Fault::Kind::kFingerStall,
+      Fault::Kind::kCameraClockJump, Fault::Kind::kFingerFrozen, Fault::Kind::kFingerPushed,
+      Fault::Kind::kObjectStuck,   Fault::Kind::kObjectTaken};
   return kinds;
 }
 
@@ -55,6 +62,10 @@ FaultInjector::FaultInjector(std::vector<Fault> faults, std::uint64_t seed)
     require(std::isfinite(f.offset_m) && f.offset_m >= 0.0, "offset_m", f.offset_m);
     require(std::isfinite(f.offset_N), "offset_N", f.offset_N);
     require(f.frames >= 0, "frames", f.frames);
+    require(std::isfinite(f.jump_s), "jump_s", f.jump_s);
+    require(std::isfinite(f.pushed_s) && f.pushed_s >= 0.0, "pushed_s", f.pushed_s);
+    require(std::isfinite(f.pushed_speed_mps) && f.pushed_speed_mps >= 0.0, "pushed_speed_mps", f.pushed_speed_mps);
+    require(std::isfinite(f.friction_factor) && f.friction_factor > 0.0, "friction_factor", f.friction_factor);
   }
 }
 
@@ -138,28 +149,82 @@ void FaultInjector::ApplyToReadings(double t_s, Readings& r) {
           ++uses;
         }
         break;
+      case Fault::Kind::kCameraClockJump:
+        if (r.camera && Started(f, t_s)) {
+          r.camera->stamp_s += f.jump_s;
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kFingerFrozen:
+        if (r.finger && Active(f, t_s) && last_finger_) {
+          *r.finger = *last_finger_;
+          ++uses;
+        }
+        break;
+      case Fault::Kind::kObjectTaken:
+        // gone from the table: the camera has nothing to show
+        if (r.camera && object_taken_) {
+          r.camera.reset();
+          ++uses;
+        }
+        break;
       case Fault::Kind::kFingerStall:
+      case Fault::Kind::kFingerPushed:
+      case Fault::Kind::kObjectStuck:
         break;
     }
   }
   // what a frozen sensor repeats: the last reading delivered before the fault began
-  bool camera_frozen = false, force_frozen = false;
+  bool camera_frozen = false, force_frozen = false, finger_frozen = false;
   for (const Fault& f : faults_) {
     camera_frozen = camera_frozen || (f.kind == Fault::Kind::kCameraFrozen && Active(f, t_s));
     force_frozen = force_frozen || (f.kind == Fault::Kind::kForceFrozen && Active(f, t_s));
+    finger_frozen = finger_frozen || (f.kind == Fault::Kind::kFingerFrozen && Active(f, t_s));
   }
   if (r.camera && !camera_frozen) last_camera_ = r.camera;
   if (r.force && !force_frozen) last_force_ = r.force;
+  if (r.finger && !finger_frozen) last_finger_ = r.finger;
 }
 
 Eigen::Vector3d FaultInjector::ApplyToCommand(double t_s, const Eigen::Vector3d& v_cmd_W) {
+  Eigen::Vector3d v = v_cmd_W;
   for (std::size_t i = 0; i < faults_.size(); ++i) {
-    if (faults_[i].kind == Fault::Kind::kFingerStall && Active(faults_[i], t_s)) {
+    const Fault& f = faults_[i];
+    if (f.kind == Fault::Kind::kFingerStall && Active(f, t_s)) {
       ++uses_[i];
-      return Eigen::Vector3d::Zero();
+      v.setZero();
+    } else if (f.kind == Fault::Kind::kFingerPushed && Started(f, t_s) && t_s < *push_start_s_ + f.t_s + f.pushed_s) {
+      // shoved back against the way it was going (the last non-zero command), in the table's plane
+      if (!pushed_dir_W_) {
+        Eigen::Vector3d d(-last_command_W_.x(), -last_command_W_.y(), 0.0);
+        pushed_dir_W_ = d.norm() > 0.0 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d(-1.0, 0.0, 0.0);
+      }
+      ++uses_[i];
+      v = f.pushed_speed_mps * *pushed_dir_W_;
     }
   }
-  return v_cmd_W;
+  if (v_cmd_W.head<2>().norm() > 0.0) last_command_W_ = v_cmd_W;
+  return v;
+}
+
+void FaultInjector::ApplyToWorld(double t_s, World& world) {
+  for (std::size_t i = 0; i < faults_.size(); ++i) {
+    const Fault& f = faults_[i];
+    if (f.kind == Fault::Kind::kObjectStuck) {
+      const bool active = Active(f, t_s);
+      if (active != friction_scaled_) {
+        world.ScaleTableFriction(active ? f.friction_factor : 1.0);
+        friction_scaled_ = active;
+      }
+      if (active) ++uses_[i];
+    } else if (f.kind == Fault::Kind::kObjectTaken && Started(f, t_s) && !object_taken_) {
+      // lifted off and carried away: 5 m off, out of reach and out of the camera's view
+      const geometry::Pose2& X = world.truth().X_WO;
+      world.DisplaceObject(geometry::Pose2(X.x(), X.y() + 5.0, X.theta()));
+      object_taken_ = true;
+      ++uses_[i];
+    }
+  }
 }
 
 }  // namespace oms::sim

@@ -228,6 +228,12 @@ MujocoTruth::MujocoTruth(const models::BoxParams& params, double finger_radius_m
     throw std::runtime_error("MuJoCo model: the finger joints are not consecutive");
   }
   box_geom_ = RequireId(m, mjOBJ_GEOM, "box_sides");
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_bodyid[g] == box_body_ && g != box_geom_) {
+      support_geoms_.push_back(g);
+      support_mu_.push_back(m->geom_friction[3 * g]);
+    }
+  }
   finger_geom_ = RequireId(m, mjOBJ_GEOM, "fingertip");
   table_geom_ = RequireId(m, mjOBJ_GEOM, "table");
   const int joint = RequireId(m, mjOBJ_JOINT, "box_free");
@@ -293,6 +299,16 @@ void MujocoTruth::Reset(const geometry::Pose2& X_WO) {
 void MujocoTruth::Displace(const geometry::Pose2& X_WO) {
   PlaceAtRest(X_WO);
   UpdateState(Eigen::Vector3d::Zero());
+}
+
+void MujocoTruth::ScaleTableFriction(double factor) {
+  if (!std::isfinite(factor) || factor <= 0.0) {
+    throw std::invalid_argument("table friction factor must be finite and > 0, got " + std::to_string(factor));
+  }
+  mjModel* m = model_.get();
+  for (std::size_t i = 0; i < support_geoms_.size(); ++i) {
+    m->geom_friction[3 * support_geoms_[i]] = factor * support_mu_[i];
+  }
 }
 
 void MujocoTruth::SetExternalForce(const Eigen::Vector2d& f_W) {

@@ -77,6 +77,13 @@ void QuasiStaticTruth::Reset(const geometry::Pose2& X_WO) {
   slid_since_rest_m_ = 0.0;
 }
 
+void QuasiStaticTruth::ScaleTableFriction(double factor) {
+  if (!std::isfinite(factor) || factor <= 0.0) {
+    throw std::invalid_argument("table friction factor must be finite and > 0, got " + std::to_string(factor));
+  }
+  friction_scale_ = factor;
+}
+
 void QuasiStaticTruth::Displace(const geometry::Pose2& X_WO) {
   state_.X_WO = X_WO;
   state_.object_moving = false;
@@ -140,7 +147,7 @@ void QuasiStaticTruth::Step(const FingerState& finger, double dt) {
           const double w = options_.breakaway_length_m > 0.0
                                ? std::exp(-slid_since_rest_m_ / options_.breakaway_length_m)
                                : 0.0;
-          const Eigen::Vector2d F_C_O = sol.F_C_O + w * (sol.F_static_C_O - sol.F_C_O);
+          const Eigen::Vector2d F_C_O = friction_scale_ * (sol.F_C_O + w * (sol.F_static_C_O - sol.F_C_O));
           state_.f_W = Lift(X_WO_before.RotateToParent(F_C_O));
           state_.mode = sol.mode;
           state_.slip_speed_mps = sol.v_slip_O.norm();
@@ -154,7 +161,8 @@ void QuasiStaticTruth::Step(const FingerState& finger, double dt) {
   // an external force beyond the friction limit drags the object (quasi-static: velocity ∝ excess force)
   const double f_ext = f_ext_W_.norm();
   if (f_ext > 0.0) {
-    const double limit = physics_->f_max_kinetic() * (state_.object_moving || pushed ? 1.0 : physics_->static_to_kinetic());
+    const double limit = friction_scale_ * physics_->f_max_kinetic() *
+                         (state_.object_moving || pushed ? 1.0 : physics_->static_to_kinetic());
     const double excess = f_ext - limit;
     if (excess > 0.0) {
       const Eigen::Vector2d v_W = f_ext_W_ / f_ext * (excess / options_.external_force_damping_Nspm);

@@ -30,6 +30,7 @@ TEST(PushTask, GoesAroundTheObjectToAPreContactPointOnTheFarSide) {
     const double t = k * dt;
     sim::FingerReading finger;
     finger.stamp_s = t;
+    finger.sequence = static_cast<std::uint64_t>(k);  // a fresh reading: its sequence advances
     finger.p_WF = Eigen::Vector3d(p_WF.x(), p_WF.y(), 0.02);
     sim::ForceReading force;
     force.stamp_s = t;
@@ -95,6 +96,7 @@ TEST(PushTask, StopsWhenTheObjectIsLeavingTheGoal) {
     }
     sim::FingerReading finger;
     finger.stamp_s = t;
+    finger.sequence = static_cast<std::uint64_t>(k);  // a fresh reading: its sequence advances
     finger.p_WF = Eigen::Vector3d(p_WF.x(), p_WF.y(), 0.02);
     sim::ForceReading force;
     force.stamp_s = t;

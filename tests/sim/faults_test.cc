@@ -1,7 +1,10 @@
 #include "oms/sim/faults.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -21,11 +24,13 @@ Fault Make(Fault::Kind kind, double t_s) {
   return f;
 }
 
-// a stream of readings: a camera frame every 10 steps, a force reading every step
+// a stream of readings: a camera frame every 10 steps, a force and a finger reading every step
 Readings At(int step) {
   Readings r;
   const double t = 0.01 * step;
   r.force = ForceReading{t, static_cast<std::uint64_t>(step), Eigen::Vector3d(0.1 * step, 0.0, 0.0)};
+  r.finger = FingerReading{t, static_cast<std::uint64_t>(step), Eigen::Vector3d(0.001 * step, 0.0, 0.02),
+                           Eigen::Vector3d(0.1, 0.0, 0.0)};
   if (step % 10 == 0) {
     r.camera = CameraReading{t - 0.05, t, static_cast<std::uint64_t>(step / 10), geometry::Pose2(0.8, -0.2, 0.1)};
   }
@@ -132,6 +137,79 @@ TEST(FaultInjector, EachKindChangesWhatItSaysAndNothingElse) {
     EXPECT_EQ(inj.ApplyToCommand(1.2, v), Eigen::Vector3d::Zero());
     EXPECT_EQ(inj.ApplyToCommand(1.5, v), v);
   }
+  // a camera clock that jumps ahead: every stamp from the fault on, nothing before
+  {
+    Fault f = Make(Fault::Kind::kCameraClockJump, 0.15);
+    f.jump_s = 5.0;
+    FaultInjector inj({f}, 1);
+    inj.StartPush(0.0);
+    Readings r10 = At(10), r20 = At(20), r30 = At(30);
+    inj.ApplyToReadings(0.1, r10);
+    inj.ApplyToReadings(0.2, r20);
+    inj.ApplyToReadings(0.3, r30);
+    EXPECT_DOUBLE_EQ(r10.camera->stamp_s, 0.05);
+    EXPECT_DOUBLE_EQ(r20.camera->stamp_s, 0.15 + 5.0);
+    EXPECT_DOUBLE_EQ(r30.camera->stamp_s, 0.25 + 5.0);
+    EXPECT_EQ(r30.camera->sequence, 3u);
+  }
+  // a frozen finger sensor repeats its last reading, value and sequence, for the fault's duration
+  {
+    Fault f = Make(Fault::Kind::kFingerFrozen, 0.1);
+    f.duration_s = 0.055;
+    FaultInjector inj({f}, 1);
+    inj.StartPush(0.0);
+    for (int step = 9; step <= 16; ++step) {
+      Readings r = At(step);
+      inj.ApplyToReadings(0.01 * step, r);
+      const int expected = step >= 10 && step <= 15 ? 9 : step;
+      EXPECT_EQ(r.finger->sequence, static_cast<std::uint64_t>(expected)) << step;
+      EXPECT_DOUBLE_EQ(r.finger->p_WF.x(), 0.001 * expected) << step;
+    }
+  }
+  // a shoved finger: for pushed_s it goes at pushed_speed_mps against the way it was commanded, then obeys again
+  {
+    Fault f = Make(Fault::Kind::kFingerPushed, 1.0);
+    f.pushed_s = 0.2;
+    f.pushed_speed_mps = 0.15;
+    FaultInjector inj({f}, 1);
+    inj.StartPush(0.0);
+    const Eigen::Vector3d v(0.0, 0.02, 0.0);
+    EXPECT_EQ(inj.ApplyToCommand(0.99, v), v);
+    EXPECT_TRUE(inj.ApplyToCommand(1.0, v).isApprox(Eigen::Vector3d(0.0, -0.15, 0.0)));
+    EXPECT_TRUE(inj.ApplyToCommand(1.19, Eigen::Vector3d(0.05, 0.0, 0.0)).isApprox(Eigen::Vector3d(0.0, -0.15, 0.0)));
+    EXPECT_EQ(inj.ApplyToCommand(1.2, v), v);
+    EXPECT_EQ(inj.faults_applied(), 1);
+  }
+}
+
+// a uniform factor on the table's friction scales the limit surface: in a quasi-static truth the object moves as
+// before and the finger's force is that factor times as large (docs/faults.md, object_stuck)
+TEST(ScaleTableFriction, TriplesTheFingersForceAndLeavesTheMotionInAQuasiStaticTruth) {
+  for (const TruthKind truth : {TruthKind::kEllipsoid, TruthKind::kExact}) {
+    Scenario s;
+    s.object = *models::FindCatalogObject("ice-tea");
+    s.truth = truth;
+    s.initial_pose = geometry::Pose2(0.6, 0.0, 0.0);
+    s.duration_s = 3.0;
+    s.finger_height_m = 0.03;
+    // 5 mm behind the −x face, 2 cm off the centre line: the box turns as it goes
+    s.finger_start_W = Eigen::Vector2d(0.6 - 0.5 * s.object.dimensions_m.x() - 0.015, 0.02);
+    World plain(s), stuck(s);
+    stuck.ScaleTableFriction(3.0);
+    double f_plain = 0.0, f_stuck = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      plain.Step(Eigen::Vector3d(0.02, 0.0, 0.0));
+      stuck.Step(Eigen::Vector3d(0.02, 0.0, 0.0));
+      f_plain = std::max(f_plain, plain.truth().f_W.head<2>().norm());
+      f_stuck = std::max(f_stuck, stuck.truth().f_W.head<2>().norm());
+    }
+    SCOPED_TRACE(stuck.truth_name());
+    EXPECT_GT(plain.truth().X_WO.x(), 0.62);  // it was pushed
+    EXPECT_NEAR(plain.truth().X_WO.theta(), stuck.truth().X_WO.theta(), 1e-9);
+    EXPECT_LT((plain.truth().X_WO.translation() - stuck.truth().X_WO.translation()).norm(), 1e-9);
+    EXPECT_NEAR(f_stuck, 3.0 * f_plain, 1e-9 * f_plain);
+    EXPECT_THROW(stuck.ScaleTableFriction(0.0), std::invalid_argument);
+  }
 }
 
 TEST(FaultInjector, BadFaultsAreRefusedNamingTheField) {
@@ -202,6 +280,59 @@ TEST(FaultsInAPush, AFrozenCameraOrForceSensorStopsThePushSafely) {
   }
 }
 
+// a camera clock that jumps (ahead: frames from the future; back: frames older than the last one) and a frozen finger
+// sensor stop the push by their watchdogs; the frozen finger stops where it is, without the retreat, which would be a
+// move blind to where the finger is
+TEST(FaultsInAPush, AJumpingCameraClockOrAFrozenFingerStopsThePushSafely) {
+  Fault ahead = Make(Fault::Kind::kCameraClockJump, 2.0), back = ahead;
+  ahead.jump_s = 5.0;
+  back.jump_s = -5.0;
+  Fault finger = Make(Fault::Kind::kFingerFrozen, 2.0);
+  finger.duration_s = 3.0;
+  for (const auto& [f, reason] :
+       {std::pair{ahead, "camera_stale"}, std::pair{back, "camera_stale"}, std::pair{finger, "finger_stale"}}) {
+    SCOPED_TRACE(std::string(FaultKindName(f.kind)) + " " + std::to_string(f.jump_s));
+    ControlledPushRequest q = MainJob();
+    q.faults = {f};
+    const ControlledPushResult r = RunControlledPush(q);
+    EXPECT_FALSE(r.reached);
+    EXPECT_EQ(r.end_reason, reason);
+    EXPECT_GT(r.readings_rejected, 10);
+    EXPECT_EQ(r.force_over_limit_s, 0.0);
+    EXPECT_LT(r.push_time_s, 2.0 + 1.5);
+  }
+}
+
+// a shoved finger loses the contact and comes back to it (ridden through); a stuck object (friction ×3) needs more
+// force than the limit and the push stops there; an object taken away leaves no camera frame and the push stops
+TEST(FaultsInAPush, AShovedFingerIsRiddenThroughAStuckOrTakenObjectStopsThePush) {
+  {
+    ControlledPushRequest q = MainJob();
+    q.faults = {Make(Fault::Kind::kFingerPushed, 2.0)};
+    const ControlledPushResult r = RunControlledPush(q);
+    EXPECT_EQ(r.faults_applied, 1);
+    EXPECT_TRUE(r.reached) << r.end_reason << " " << 1e3 * r.final_error_m << " mm";
+  }
+  {
+    Fault f = Make(Fault::Kind::kObjectStuck, 2.0);
+    f.duration_s = 2.0;
+    ControlledPushRequest q = MainJob();
+    q.faults = {f};
+    const ControlledPushResult r = RunControlledPush(q);
+    EXPECT_EQ(r.end_reason, "force_limit");
+    EXPECT_GT(r.max_contact_force_N, r.force_limit_N);
+    EXPECT_LE(r.force_over_limit_s, 0.02);
+  }
+  {
+    ControlledPushRequest q = MainJob();
+    q.faults = {Make(Fault::Kind::kObjectTaken, 2.0)};
+    const ControlledPushResult r = RunControlledPush(q);
+    EXPECT_EQ(r.end_reason, "camera_stale");
+    EXPECT_GT(r.final_pose.y(), 4.0);  // it is gone
+    EXPECT_EQ(r.force_over_limit_s, 0.0);
+  }
+}
+
 // a limit below what the push needs (ice tea slides at about 1.2 N): the planner's own-model runs hit it too, so
 // the goal is declined; pushed anyway, the task stops at the limit and retreats, and the truth's force stays above
 // it no longer than the reaction the fault suite allows (20 ms)
@@ -220,6 +351,28 @@ TEST(FaultsInAPush, TheForceLimitStopsAPushThatNeedsMore) {
   const ControlledPushResult clean = RunControlledPush(MainJob());
   EXPECT_EQ(clean.force_over_limit_s, 0.0);
   EXPECT_LT(clean.max_contact_force_N, clean.force_limit_N);
+}
+
+// the main job backwards, away from the robot, with the workspace ending at x = 0.9 m: at the goal the finger would
+// be at x ≈ 0.905 m. The planner's own-model runs stop at the limit too, so the goal is declined; pushed anyway, the
+// finger stops before the edge. With the default workspace the finger never leaves it
+TEST(FaultsInAPush, TheFingerStaysInItsWorkspace) {
+  ControlledPushRequest q = MainJob();
+  std::swap(q.start, q.goal);
+  q.workspace_max_W_m.x() = 0.9;
+  const ControlledPushResult declined = RunControlledPush(q);
+  EXPECT_TRUE(declined.declined);
+  EXPECT_THAT(declined.feasibility.reason, HasSubstr("workspace_limit"));
+  q.run_declined = true;
+  const ControlledPushResult forced = RunControlledPush(q);
+  EXPECT_EQ(forced.end_reason, "workspace_limit");
+  EXPECT_FALSE(forced.reached);
+  EXPECT_EQ(forced.workspace_exceeded_m, 0.0);
+  ControlledPushRequest free = MainJob();
+  std::swap(free.start, free.goal);
+  const ControlledPushResult r = RunControlledPush(free);
+  EXPECT_EQ(r.workspace_exceeded_m, 0.0);
+  EXPECT_NE(r.end_reason, "workspace_limit");
 }
 
 TEST(ForceLimit, TwiceTheSlidingForceWithTwoNewtonsAtLeast) {

@@ -164,9 +164,25 @@ struct PushTaskParams {
   double camera_watchdog_s = 1.0;
   double force_watchdog_s = 0.2;
   int frozen_force_readings = 25;
+  /// A camera frame stamped more than this after the robot's time is from a clock that jumped ahead: rejected [s].
+  double max_camera_lead_s = 0.05;
+  /// A finger reading whose sequence does not advance is stale: rejected, and when none is fresh for this long
+  /// once the finger moves toward the object, the push stops (end_reason "finger_stale") where the finger is,
+  /// without the retreat: a move needs to know where the finger is [s].
+  double finger_watchdog_s = 0.2;
+  /// The finger's workspace in W [m]: the rectangle workspace_min_W_m – workspace_max_W_m on the table. When the
+  /// finger, going on with its command for workspace_lookahead_s, would leave it, the push stops there (end_reason
+  /// "workspace_limit"; a retreat under way just stops): no retreat, which might lead further out. Unbounded by
+  /// default; the simulator sets sim::DefaultWorkspace's.
+  Eigen::Vector2d workspace_min_W_m = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector2d workspace_max_W_m = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  double workspace_lookahead_s = 0.05;
   /// The push stops (end_reason "force_limit") when the measured force, tare removed, exceeds this [N]; +inf: no
   /// limit (the simulator sets one per object: sim::ForceLimit).
   double max_force_N = std::numeric_limits<double>::infinity();
+  /// The retreat after a force_limit stop goes at this speed, not at the slow retreat's [m/s]: with the finger's
+  /// velocity lag (τ = 30 ms) a slow retreat takes 30 ms to stop pressing, a fast one 5 ms.
+  double force_limit_retreat_speed_mps = 0.3;
 };
 
 /// Corrects the task's camera frames by the measured calibration X̂_ŴW and shrinks the tracker's and the filter's
@@ -271,6 +287,9 @@ class PushTask {
   // the boundary and the watchdogs
   int readings_rejected_ = 0;
   double last_camera_stamp_s_ = -std::numeric_limits<double>::infinity();
+  std::uint64_t last_finger_sequence_ = 0;
+  bool have_finger_sequence_ = false;
+  double last_finger_fresh_s_ = 0.0;
   double last_camera_accept_s_ = 0.0, last_force_fresh_s_ = 0.0;
   std::uint64_t last_force_sequence_ = 0;
   bool have_force_sequence_ = false;

@@ -20,6 +20,11 @@ namespace oms::sim {
 /// @throws std::invalid_argument unless 0 ≤ F < 1.
 models::BoxParams PerturbParams(const models::BoxParams& truth, double mismatch, std::uint64_t seed);
 
+/// The default workspace of the finger [m, W]: a table 1.6 m deep and 2.4 m wide in front of the robot, its near
+/// edge at the arm's base (x from 0 to 1.6 m, y from −1.2 to 1.2 m). It holds every push of the benchmarks.
+inline Eigen::Vector2d DefaultWorkspaceMin() { return {0.0, -1.2}; }
+inline Eigen::Vector2d DefaultWorkspaceMax() { return {1.6, 1.2}; }
+
 /// One push of the main job: the object `truth` starts at `start` (W) and is to be brought to `goal` (the pose of
 /// O in W) in the world `world`, by a controller that believes `believed`.
 struct ControlledPushRequest {
@@ -52,6 +57,10 @@ struct ControlledPushRequest {
   std::vector<Fault> faults;
   /// The fingertip force limit the controller enforces (PushTaskParams::max_force_N) [N]; 0: ForceLimit(believed).
   double max_force_N = 0.0;
+  /// The finger's workspace the controller keeps (PushTaskParams::workspace_min_W_m, _max_W_m) [m, W]; the
+  /// planner's own-model runs keep it too, so a goal whose push would leave it is declined.
+  Eigen::Vector2d workspace_min_W_m = DefaultWorkspaceMin();
+  Eigen::Vector2d workspace_max_W_m = DefaultWorkspaceMax();
   /// the planner's own-model runs must end within this share of the success bounds (the real world does worse)
   double plan_margin = 1.0;
   /// The planner re-runs this many of its best passing candidates (ideal sensors) on the exact limit surface of the
@@ -137,6 +146,8 @@ struct ControlledPushResult {
   double force_limit_N = 0.0;
   /// how long the truth's force stayed above force_limit_N in one stretch, at most [s]
   double force_over_limit_s = 0.0;
+  /// how far the true fingertip centre went outside the workspace, at most [m] (0: never)
+  double workspace_exceeded_m = 0.0;
   int readings_rejected = 0;
   int faults_applied = 0;
   bool nonfinite_command = false;

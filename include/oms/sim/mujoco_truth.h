@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -104,6 +105,8 @@ class MujocoTruth final : public TruthBackend {
   /// Sets a horizontal force f_W [N] applied at the centre of mass (MuJoCo's xfrc_applied) until set again.
   /// @throws std::invalid_argument if f_W is not finite.
   void SetExternalForce(const Eigen::Vector2d& f_W) override;
+  /// Scales the sliding friction of the support spheres (the table's own is 0: MuJoCo's max rule takes theirs).
+  void ScaleTableFriction(double factor) override;
 
   /// The MJCF text the model was compiled from.
   const std::string& mjcf() const { return mjcf_; }
@@ -136,6 +139,8 @@ class MujocoTruth final : public TruthBackend {
   std::unique_ptr<mjModel_, ModelDeleter> model_;
   std::unique_ptr<mjData_, DataDeleter> data_;
   int box_body_ = -1;
+  std::vector<int> support_geoms_;     ///< the support spheres
+  std::vector<double> support_mu_;     ///< their sliding friction as compiled
   int finger_body_ = -1;
   int finger_qpos_ = 0;  ///< qpos address of the finger's x slide joint (y, z follow)
   int finger_qvel_ = 0;  ///< dof address of the finger's x slide joint

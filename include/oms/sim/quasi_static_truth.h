@@ -63,6 +63,9 @@ class QuasiStaticTruth final : public TruthBackend {
   const TruthState& state() const override { return state_; }
   void Displace(const geometry::Pose2& X_WO) override;
   void SetExternalForce(const Eigen::Vector2d& f_W) override { f_ext_W_ = f_W; }
+  /// Quasi-static: a uniform factor on the table's friction scales the limit surface, so the object moves as
+  /// before and every friction force (the finger's force, the limit external forces overcome) scales by `factor`.
+  void ScaleTableFriction(double factor) override;
 
  private:
   // signed distance of the finger centre to the outline (negative inside) and the nearest boundary point
@@ -77,6 +80,7 @@ class QuasiStaticTruth final : public TruthBackend {
   QuasiStaticOptions options_;
   TruthState state_;
   Eigen::Vector2d f_ext_W_ = Eigen::Vector2d::Zero();
+  double friction_scale_ = 1.0;
   double slid_since_rest_m_ = 0.0;
 };
 

@@ -49,6 +49,10 @@ class TruthBackend {
   /// Perturbation: an external horizontal force f_W [N] acts at the object's centre of mass during the next step(s)
   /// until set back to zero.
   virtual void SetExternalForce(const Eigen::Vector2d& f_W) = 0;
+  /// Fault (sim/faults.h, object_stuck): the table's friction under the object becomes `factor` times its own,
+  /// from the next step on (1: as it was). @throws std::logic_error if this truth cannot change its friction
+  /// (the default), std::invalid_argument unless factor is finite and > 0.
+  virtual void ScaleTableFriction(double factor);
 };
 
 }  // namespace oms::sim

@@ -44,6 +44,11 @@ class World {
   const FingerState& finger() const { return finger_.state(); }
   std::string_view truth_name() const { return truth_->name(); }
 
+  /// Faults (sim/faults.h): an outside agent moves the object at once to X_WO (it rests there), or changes the
+  /// table's friction under it by `factor` (TruthBackend::ScaleTableFriction, which may throw).
+  void DisplaceObject(const geometry::Pose2& X_WO) { truth_->Displace(X_WO); }
+  void ScaleTableFriction(double factor) { truth_->ScaleTableFriction(factor); }
+
   /// Writes the header and then one record per step and per reading to `log` (nullptr: no log).
   void SetLog(JsonlLog* log);
 
