@@ -13,6 +13,7 @@ option(OMS_WERROR "Treat compiler warnings as errors" OFF)
 option(OMS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OMS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OMS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(OMS_BUILD_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; run by scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 
@@ -51,6 +52,15 @@ if(OMS_SANITIZE)
   target_compile_options(oms_build_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(oms_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(OMS_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OMS_BUILD_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # coverage for libFuzzer in every file of the library; the harnesses add the fuzzer's main
+  target_compile_options(oms_build_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(oms_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 # the library: one target, every module; sources follow include/oms/<module>/<concept>.h
 file(GLOB_RECURSE OMS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cc)
@@ -83,6 +93,9 @@ if(OMS_BUILD_TESTS)
 endif()
 if(OMS_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(OMS_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # installation: library, headers, CMake package config, bin/oms

@@ -1,28 +1,70 @@
 #!/usr/bin/env bash
-# Coverage-guided fuzzing of the action-language parser with libFuzzer, AddressSanitizer and UBSan (Debian's clang
-# and libclang-rt-14-dev: apt-get install clang libclang-rt-14-dev). Usage:
-#   bash scripts/fuzz.sh [SECONDS]      (default 600)
-# Builds build-fuzz/action_language_fuzz, runs it on a copy of the kept corpus fuzz/corpus/action_language for
-# SECONDS, and fails on any crash, hang (> 2 s on one input), leak or sanitizer report. New inputs it finds stay in
-# build-fuzz/corpus (add the interesting ones to fuzz/corpus by hand).
+# Coverage-guided fuzzing of oms's parsers with libFuzzer, AddressSanitizer and UBSan (Debian's clang and
+# libclang-rt-14-dev: apt-get install clang libclang-rt-14-dev). docs/faults.md, "Bad input", says what each
+# harness asks. Usage:
+#   bash scripts/fuzz.sh [SECONDS]              the action language (default 600 s), as before
+#   bash scripts/fuzz.sh TARGET [SECONDS]       one harness: action_language object_yaml scenario_yaml oms_log
+#                                               mit_push estimate_store
+#   bash scripts/fuzz.sh all [SECONDS]          every harness in turn, SECONDS each
+# Builds the instrumented library and the harnesses in build-fuzz (CMake, -DOMS_BUILD_FUZZ=ON), runs each on a copy
+# of its kept corpus fuzz/corpus/TARGET, and fails on any crash, hang (> 2 s on one input), leak, uncaught
+# exception or sanitizer report. New inputs found stay in build-fuzz/corpus/TARGET (add the interesting ones to
+# fuzz/corpus by hand). Exits 1 on a finding, 2 on bad usage.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+all_targets="action_language object_yaml scenario_yaml oms_log mit_push estimate_store"
+target=action_language
+if [ $# -ge 1 ] && ! [[ "$1" =~ ^[0-9]+$ ]]; then target=$1; shift; fi
 seconds=${1:-600}
-out=build-fuzz
-mkdir -p "$out/corpus"
+[[ "$seconds" =~ ^[0-9]+$ ]] || { echo "fuzz: SECONDS must be a whole number, got '$seconds'" >&2; exit 2; }
+if [ "$target" = all ]; then
+  targets=$all_targets
+elif [[ " $all_targets " == *" $target "* ]]; then
+  targets=$target
+else
+  echo "fuzz: unknown target '$target' (one of: $all_targets, all)" >&2
+  exit 2
+fi
 command -v clang++ >/dev/null || { echo "fuzz: clang++ is needed (apt-get install clang libclang-rt-14-dev)" >&2; exit 1; }
-# the parser and what it links: the catalog and the association map (for the object names), so the models and the
-# mechanics under them, and the YAML reader
-clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-  -Iinclude -Isrc -isystem /usr/include/eigen3 \
-  fuzz/action_language_fuzz.cc src/frontend/action_language.cc src/geometry/*.cc src/mechanics/*.cc src/models/*.cc \
-  -lyaml-cpp -o "$out/action_language_fuzz"
-cp -n fuzz/corpus/action_language/* "$out/corpus/" 2>/dev/null || true
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  "$out/action_language_fuzz" -max_total_time="$seconds" -timeout=2 -max_len=600 -artifact_prefix="$out/" -print_final_stats=1 \
-  "$out/corpus" 2>&1 | tee "$out/fuzz.log" | grep -E "^#[0-9]+ +(DONE|INITED)|stat::|ERROR|SUMMARY" || true
-# libFuzzer exits non-zero on a finding; with tee the status is PIPESTATUS
-status=${PIPESTATUS[0]}
-grep -q "^Done [0-9]* runs" "$out/fuzz.log" || status=1
-[ "$status" -eq 0 ] && echo "fuzz: no crash, hang, leak or sanitizer report in ${seconds} s ($(grep -o '^Done [0-9]* runs' "$out/fuzz.log"))"
+
+out=build-fuzz
+cmake -S . -B "$out" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" \
+  -DOMS_BUILD_FUZZ=ON -DOMS_BUILD_TESTS=OFF -DOMS_BUILD_BENCH=OFF >/dev/null
+# shellcheck disable=SC2086
+cmake --build "$out" -j "$(nproc)" --target $(for t in $targets; do echo "${t}_fuzz"; done) >/dev/null
+
+# the largest input each harness is given: a sentence, a YAML file, a log, an HDF5 file, a SQLite file [bytes]
+max_len() {
+  case $1 in
+    action_language) echo 600 ;;
+    object_yaml|scenario_yaml) echo 4096 ;;
+    oms_log) echo 16384 ;;
+    mit_push|estimate_store) echo 32768 ;;
+  esac
+}
+
+status=0
+for t in $targets; do
+  mkdir -p "$out/corpus/$t"
+  cp -n fuzz/corpus/"$t"/* "$out/corpus/$t/" 2>/dev/null || true
+  log="$out/$t.log"
+  # libhdf5's own leaks on damaged files are not oms's (fuzz/lsan_hdf5.supp says which)
+  # … and libhdf5 asks malloc for whatever a damaged size field says: let the allocator refuse, as malloc does
+  lsan="" asan=detect_leaks=1
+  [ "$t" = mit_push ] && lsan="suppressions=$PWD/fuzz/lsan_hdf5.supp" asan=detect_leaks=1:allocator_may_return_null=1
+  set +e
+  ASAN_OPTIONS=$asan LSAN_OPTIONS="$lsan" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$out/fuzz/${t}_fuzz" -max_total_time="$seconds" -timeout=2 -max_len="$(max_len "$t")" -artifact_prefix="$out/$t-" \
+    -print_final_stats=1 "$out/corpus/$t" >"$log" 2>&1
+  s=$?
+  set -e
+  grep -E "^#[0-9]+ +(DONE|INITED)|stat::number_of_executed_units|ERROR|SUMMARY" "$log" || true
+  grep -q "^Done [0-9]* runs" "$log" || s=1
+  if [ "$s" -eq 0 ]; then
+    echo "fuzz $t: no crash, hang, leak or sanitizer report in ${seconds} s ($(grep -o '^Done [0-9]* runs' "$log"))"
+  else
+    echo "fuzz $t: FINDING (see $log and $out/$t-*)"
+    status=1
+  fi
+done
 exit "$status"

@@ -1,0 +1,56 @@
+// libFuzzer harness for recorded pushes (HDF5 files of the MIT push dataset, docs/prediction.md): any bytes, written
+// to a file, give three N×4 streams or a std::runtime_error with one line naming the file, and leave no HDF5 object
+// open; the streams then give a cleaned stream or a std::invalid_argument. HDF5 itself is not instrumented, so coverage guides the mutations
+// through oms's reader only; the sanitizers still see every read of the returned data. Built and run by
+// scripts/fuzz.sh.
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include "fuzz_util.h"
+#include "oms/prediction/mit_push_file.h"
+
+namespace {
+
+void Clean(const oms::prediction::RecordedStream& s, const char* what) {
+  try {
+    const auto c = oms::prediction::CleanStream(s, what);
+    if (c.rows.rows() + c.dropped_nonfinite + c.dropped_out_of_order != s.rows()) std::abort();
+    if (!c.rows.allFinite()) std::abort();
+  } catch (const std::invalid_argument& e) {
+    oms::fuzz::RequireOneLine(e.what());
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const std::string path =
+      (std::filesystem::temp_directory_path() / ("oms_fuzz_mit_" + std::to_string(getpid()) + ".h5")).string();
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) std::abort();
+  if (size > 0 && std::fwrite(data, 1, size, f) != size) std::abort();
+  std::fclose(f);
+  try {
+    const oms::prediction::MitPushFile m = oms::prediction::ReadMitPushFile(path);
+    Clean(m.tip_pose, "tip_pose");
+    Clean(m.object_pose, "object_pose");
+    if (m.ft_wrench.rows() > 0) Clean(m.ft_wrench, "ft_wrench");
+  } catch (const std::runtime_error& e) {
+    oms::fuzz::RequireOneLine(e.what());
+  }
+  // every handle the reader opened is closed, on every path (libhdf5's own leaks on damaged files are suppressed:
+  // fuzz/lsan_hdf5.supp; this is the check of oms's part)
+  if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) != 0) {
+    std::fprintf(stderr, "fuzz: HDF5 objects left open\n");
+    std::abort();
+  }
+  return 0;
+}
