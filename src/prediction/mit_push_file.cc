@@ -1,11 +1,19 @@
 #include "oms/prediction/mit_push_file.h"
 
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 
 #include <hdf5.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace oms::prediction {
 namespace {
@@ -101,9 +109,8 @@ void WriteStream(hid_t file, const std::string& path, const char* name, const Re
   }
 }
 
-}  // namespace
-
-MitPushFile ReadMitPushFile(const std::string& path) {
+// the reading itself, in the calling process
+MitPushFile ReadInThisProcess(const std::string& path) {
   SilenceHdf5();
   // H5Fis_hdf5 tells "not HDF5" (or missing) apart from "HDF5 but damaged" for a clearer message
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
@@ -116,6 +123,124 @@ MitPushFile ReadMitPushFile(const std::string& path) {
   out.object_pose = ReadStream(file.get(), path, "object_pose");
   // the force stream is not needed for a kinematic replay: read it when present, never require it
   if (H5Lexists(file.get(), "ft_wrench", H5P_DEFAULT) > 0) out.ft_wrench = ReadStream(file.get(), path, "ft_wrench");
+  return out;
+}
+
+// what the reading process sends back: a byte (1: the streams follow, 0: an error message follows), then per
+// stream its row count and its rows, or the message's length and bytes
+void WriteAll(int fd, const void* data, std::size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;  // the parent is gone: nothing to tell
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+void SendAnswer(int fd, const std::string& path) {
+  try {
+    const MitPushFile f = ReadInThisProcess(path);
+    const char ok = 1;
+    WriteAll(fd, &ok, 1);
+    for (const RecordedStream* s : {&f.tip_pose, &f.object_pose, &f.ft_wrench}) {
+      const std::uint64_t rows = static_cast<std::uint64_t>(s->rows());
+      WriteAll(fd, &rows, sizeof rows);
+      WriteAll(fd, s->data(), static_cast<std::size_t>(s->size()) * sizeof(double));
+    }
+  } catch (const std::exception& e) {
+    const char ok = 0;
+    const std::string message = e.what();
+    const std::uint64_t length = message.size();
+    WriteAll(fd, &ok, 1);
+    WriteAll(fd, &length, sizeof length);
+    WriteAll(fd, message.data(), message.size());
+  }
+}
+
+// the answer, read to its end within the deadline; the process is killed if it is not done by then
+std::string ReceiveAnswer(int fd, pid_t pid, const std::string& path) {
+  std::string bytes;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  char buffer[65536];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd p{fd, POLLIN, 0};
+    const int ready = left.count() > 0 ? poll(&p, 1, static_cast<int>(left.count())) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+      Fail(path, "reading the file took more than 60 s (file damaged?): stopped");
+    }
+    const ssize_t n = read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(n));
+  }
+  return bytes;
+}
+
+}  // namespace
+
+MitPushFile ReadMitPushFile(const std::string& path) {
+  // libhdf5 1.10 dies on some damaged files (docs/faults.md): the file is read by a child process, which sends the
+  // streams back through a pipe, so that its death is an error line here and not the end of the program
+  int fds[2];
+  if (pipe(fds) != 0) Fail(path, std::string("cannot read: no pipe (") + std::strerror(errno) + ")");
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    Fail(path, std::string("cannot read: no process (") + std::strerror(errno) + ")");
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    SendAnswer(fds[1], path);
+    close(fds[1]);
+    _exit(0);  // no exit handlers: they belong to the parent
+  }
+  close(fds[1]);
+  std::string bytes;
+  try {
+    bytes = ReceiveAnswer(fds[0], pid, path);
+  } catch (...) {
+    close(fds[0]);
+    throw;
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status)) {
+    Fail(path, "the HDF5 library crashed reading the file (signal " + std::to_string(WTERMSIG(status)) +
+                   "): file damaged?");
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.empty()) {
+    Fail(path, "the HDF5 library failed reading the file (the reader exited with status " +
+                   std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + "): file damaged?");
+  }
+  std::size_t at = 1;
+  const auto take = [&](void* to, std::size_t size) {
+    if (bytes.size() - at < size) Fail(path, "the reader's answer is incomplete");
+    std::memcpy(to, bytes.data() + at, size);
+    at += size;
+  };
+  if (bytes[0] == 0) {
+    std::uint64_t length = 0;
+    take(&length, sizeof length);
+    if (length > bytes.size() - at) Fail(path, "the reader's answer is incomplete");
+    throw std::runtime_error(bytes.substr(at, static_cast<std::size_t>(length)));
+  }
+  MitPushFile out;
+  for (RecordedStream* s : {&out.tip_pose, &out.object_pose, &out.ft_wrench}) {
+    std::uint64_t rows = 0;
+    take(&rows, sizeof rows);
+    if (rows > (bytes.size() - at) / (4 * sizeof(double))) Fail(path, "the reader's answer is incomplete");
+    s->resize(static_cast<Eigen::Index>(rows), 4);
+    take(s->data(), static_cast<std::size_t>(rows) * 4 * sizeof(double));
+  }
   return out;
 }
 

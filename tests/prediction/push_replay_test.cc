@@ -411,6 +411,34 @@ TEST(push_replay_files, ADatasetClaimingMoreRowsThanTheFileHoldsIsRefused) {
   std::filesystem::remove(path);
 }
 
+// libhdf5 1.10.8 dereferences a null pointer on this damaged file (the fuzzer's find): the reader's child process
+// dies, and the caller gets one error line (under AddressSanitizer the child reports and exits instead)
+TEST(push_replay_files, AFileThatCrashesTheHdf5LibraryIsAnErrorLine) {
+  const std::string path = std::string(OMS_SOURCE_DIR) + "/fuzz/library_crashes/hdf5_segv_in_H5F__accum_read.h5";
+  try {
+    ReadMitPushFile(path);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(path + ": the HDF5 library ", 0), 0u) << m;
+    EXPECT_THAT(m, HasSubstr("file damaged?"));
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  // a good file still reads, through the same child
+  MitPushFile f;
+  f.tip_pose.resize(3, 4);
+  f.tip_pose << 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11;
+  f.object_pose = f.tip_pose;
+  f.ft_wrench = f.tip_pose * 0.5;
+  const std::string good = Scratch("child_reads.h5");
+  WriteMitPushFile(good, f);
+  const MitPushFile back = ReadMitPushFile(good);
+  EXPECT_EQ(back.tip_pose, f.tip_pose);
+  EXPECT_EQ(back.object_pose, f.object_pose);
+  EXPECT_EQ(back.ft_wrench, f.ft_wrench);
+  std::filesystem::remove(good);
+}
+
 TEST(push_replay_files, RealRect1PushIsPredictedWithinTheStatedBound) {
   // a recorded push of rect1 on ABS (75 mm/s, push angle 0.698 rad): the object moves 40.7 mm and turns 7.3°;
   // with the calibrated exact model the final error is 0.5 mm / 5.1° (docs/replay.md)

@@ -21,11 +21,13 @@ struct MitPushFile {
 
 /// Reads `tip_pose`, `object_pose` and (if present) `ft_wrench` from an HDF5 file through the HDF5 C API, with the
 /// library's own error printing silenced. No value is checked here beyond the shape (see CleanStream);
-/// every HDF5 handle is closed on every path.
+/// every HDF5 handle is closed on every path. The reading is done by a child process (fork), which sends the streams
+/// back through a pipe: libhdf5 1.10 crashes on some damaged files, and its death there is an error here. Call it
+/// from a process whose other threads do not hold HDF5 or other locks the child would need.
 /// @throws std::runtime_error naming the file and the dataset if the file cannot be opened as HDF5 (missing,
 ///         truncated, not HDF5), a pose dataset is missing, a dataset is not a 2-D array of N×4 numbers, claims more
 ///         rows than the file holds (uncompressed) or more than 10 million (a damaged header; nothing is allocated
-///         for them), or a read fails.
+///         for them), a read fails, the HDF5 library crashes on the file, or the reading takes more than 60 s.
 MitPushFile ReadMitPushFile(const std::string& path);
 
 /// Writes the datasets in the same layout (float64, N×4; `ft_wrench` only if non-empty), replacing the file: whole,
