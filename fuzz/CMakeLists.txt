@@ -26,6 +26,3 @@ foreach(name IN LISTS OMS_FUZZ_TARGETS)
   target_link_libraries(${name}_fuzz PRIVATE oms_fuzz_parsers oms_build_flags)
   target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
 endforeach()
-# the recording harness counts the HDF5 objects left open
-target_include_directories(mit_push_fuzz SYSTEM PRIVATE ${OMS_HDF5_INCLUDE_DIRS})
-target_link_libraries(mit_push_fuzz PRIVATE ${OMS_HDF5_LIBRARY})

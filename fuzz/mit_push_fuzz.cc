@@ -1,8 +1,8 @@
 // libFuzzer harness for recorded pushes (HDF5 files of the MIT push dataset, docs/prediction.md): any bytes, written
-// to a file, give three N×4 streams or a std::runtime_error with one line naming the file, and leave no HDF5 object
-// open; the streams then give a cleaned stream or a std::invalid_argument. HDF5 itself is not instrumented, so coverage guides the mutations
-// through oms's reader only; the sanitizers still see every read of the returned data. Built and run by
-// scripts/fuzz.sh.
+// to a file, give three N×4 streams or a std::runtime_error with one line naming the file; the streams then give a
+// cleaned stream or a std::invalid_argument. The reader reads in a child process (libhdf5 dies on some damaged
+// files), so coverage does not guide these mutations: this is a seeded mutation test of what callers get, with the
+// sanitizers on the parent's side (the answer's decoding, the cleaning). Built and run by scripts/fuzz.sh.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -11,7 +11,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <hdf5.h>
 #include <unistd.h>
 
 #include "fuzz_util.h"
@@ -45,12 +44,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (m.ft_wrench.rows() > 0) Clean(m.ft_wrench, "ft_wrench");
   } catch (const std::runtime_error& e) {
     oms::fuzz::RequireOneLine(e.what());
-  }
-  // every handle the reader opened is closed, on every path (libhdf5's own leaks on damaged files are suppressed:
-  // fuzz/lsan_hdf5.supp; this is the check of oms's part)
-  if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) != 0) {
-    std::fprintf(stderr, "fuzz: HDF5 objects left open\n");
-    std::abort();
   }
   return 0;
 }

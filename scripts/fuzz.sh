@@ -48,12 +48,8 @@ for t in $targets; do
   mkdir -p "$out/corpus/$t"
   cp -n fuzz/corpus/"$t"/* "$out/corpus/$t/" 2>/dev/null || true
   log="$out/$t.log"
-  # libhdf5's own leaks on damaged files are not oms's (fuzz/lsan_hdf5.supp says which)
-  # … and libhdf5 asks malloc for whatever a damaged size field says: let the allocator refuse, as malloc does
-  lsan="" asan=detect_leaks=1
-  [ "$t" = mit_push ] && lsan="suppressions=$PWD/fuzz/lsan_hdf5.supp" asan=detect_leaks=1:allocator_may_return_null=1
   set +e
-  ASAN_OPTIONS=$asan LSAN_OPTIONS="$lsan" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$out/fuzz/${t}_fuzz" -max_total_time="$seconds" -timeout=2 -max_len="$(max_len "$t")" -artifact_prefix="$out/$t-" \
     -print_final_stats=1 "$out/corpus/$t" >"$log" 2>&1
   s=$?
