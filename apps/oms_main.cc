@@ -1,9 +1,9 @@
 // The oms command-line program: a thin layer over the library. Every subcommand builds one JSON object; with --json
 // it is printed as JSON on stdout, otherwise as `key: value` lines. Errors: one line on stderr, exit 1 (bad input)
 // or 2 (bad usage).
-#include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -461,52 +461,45 @@ json Reach(const std::string& target, const std::vector<std::string>& obstacles,
           {"duration_s", r.duration_s}};
 }
 
-// "X,Y,YAW" with X, Y in metres and YAW in degrees
-oms::geometry::Pose2 ParsePose(const std::string& text, const char* flag) {
-  double v[3];
+// "A,B,…": exactly n comma-separated finite numbers, or nothing
+std::optional<std::vector<double>> ParseNumbers(const std::string& text, std::size_t n) {
+  std::vector<double> v;
   std::size_t pos = 0;
-  for (int i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const std::size_t end = text.find(',', pos);
+    if ((i + 1 < n) != (end != std::string::npos)) return std::nullopt;
     const std::string part = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
     std::size_t used = 0;
+    double x = 0.0;
     try {
-      v[i] = std::stod(part, &used);
+      x = std::stod(part, &used);
     } catch (const std::exception&) {
-      used = 0;
+      return std::nullopt;
     }
-    if (used == 0 || used != part.size() || !std::isfinite(v[i]) || (i < 2) != (end != std::string::npos) ||
-        (i == 2 && end != std::string::npos)) {
-      throw std::invalid_argument(std::string(flag) + ": expected X,Y,YAW (metres, metres, degrees), got '" + text +
-                                  "'");
-    }
+    if (used == 0 || used != part.size() || !std::isfinite(x)) return std::nullopt;
+    v.push_back(x);
     pos = end + 1;
   }
-  return {v[0], v[1], v[2] / kDeg};
+  return v;
+}
+
+// "X,Y,YAW" with X, Y in metres and YAW in degrees
+oms::geometry::Pose2 ParsePose(const std::string& text, const char* flag) {
+  const auto v = ParseNumbers(text, 3);
+  if (!v) {
+    throw std::invalid_argument(std::string(flag) + ": expected X,Y,YAW (metres, metres, degrees), got '" + text + "'");
+  }
+  return {(*v)[0], (*v)[1], (*v)[2] / kDeg};
 }
 
 // "XMIN,XMAX,YMIN,YMAX" [m] in W, a non-empty rectangle
 std::pair<Eigen::Vector2d, Eigen::Vector2d> ParseWorkspace(const std::string& text) {
-  std::array<double, 4> v{};
-  std::size_t pos = 0;
-  bool ok = true;
-  for (int i = 0; i < 4 && ok; ++i) {
-    const std::size_t end = text.find(',', pos);
-    const std::string part = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
-    std::size_t used = 0;
-    try {
-      v[static_cast<std::size_t>(i)] = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    ok = used > 0 && used == part.size() && std::isfinite(v[static_cast<std::size_t>(i)]) &&
-         (i < 3) == (end != std::string::npos);
-    pos = end + 1;
-  }
-  if (!ok || !(v[0] < v[1]) || !(v[2] < v[3])) {
+  const auto v = ParseNumbers(text, 4);
+  if (!v || !((*v)[0] < (*v)[1]) || !((*v)[2] < (*v)[3])) {
     throw std::invalid_argument("--workspace: expected XMIN,XMAX,YMIN,YMAX in metres with XMIN < XMAX and YMIN < YMAX, "
                                 "got '" + text + "'");
   }
-  return {Eigen::Vector2d(v[0], v[2]), Eigen::Vector2d(v[1], v[3])};
+  return {Eigen::Vector2d((*v)[0], (*v)[2]), Eigen::Vector2d((*v)[1], (*v)[3])};
 }
 
 json PoseJson(const oms::geometry::Pose2& X) {
