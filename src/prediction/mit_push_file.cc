@@ -224,7 +224,7 @@ MitPushFile ReadMitPushFile(const std::string& path) {
   std::size_t at = 1;
   const auto take = [&](void* to, std::size_t size) {
     if (bytes.size() - at < size) Fail(path, "the reader's answer is incomplete");
-    std::memcpy(to, bytes.data() + at, size);
+    if (size > 0) std::memcpy(to, bytes.data() + at, size);  // an empty stream's data() is null
     at += size;
   };
   if (bytes[0] == 0) {
