@@ -86,6 +86,8 @@ file(GLOB OMS_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cc)
 add_executable(oms_cli ${OMS_CLI_SOURCES})
 set_target_properties(oms_cli PROPERTIES OUTPUT_NAME oms RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(oms_cli PRIVATE oms nlohmann_json::nlohmann_json CLI11::CLI11 oms_build_flags)
+# the program quotes its input in error lines through the library's private one-line helper (header only)
+target_include_directories(oms_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 if(OMS_BUILD_TESTS)
   enable_testing()

@@ -85,9 +85,13 @@ json RunExplore(const ExploreCli& o) {
   std::unique_ptr<oms::knowledge::EstimateStore> store;
   std::string db_path;
   if (o.save) {
+    // the default place is made if missing (a first run); a file the user names goes where they said, or nowhere
     db_path = o.db.empty() ? DefaultDb() : o.db;
     const auto parent = std::filesystem::path(db_path).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent);
+    if (o.db.empty() && !parent.empty()) std::filesystem::create_directories(parent);
+    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+      throw std::invalid_argument("--db: no directory '" + parent.string() + "' for the knowledge base '" + db_path + "'");
+    }
     store = std::make_unique<oms::knowledge::EstimateStore>(oms::knowledge::EstimateStore::Open(db_path));
   }
 

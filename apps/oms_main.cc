@@ -21,6 +21,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "internal/format.h"
+#include "internal/workers.h"
 #include "oms/exploration/estimate.h"
 #include "oms/frontend/event_sentences.h"
 #include "oms/exploration/finger_procedures.h"
@@ -58,12 +60,18 @@ double Finite(double v, const char* flag) {
   return v;
 }
 
+// The report, whole or not at all: made in memory first. Text that is not UTF-8 (a garbled path quoted back) is
+// written with U+FFFD in JSON, and every text value as one line.
 void Print(const json& j, bool as_json) {
+  constexpr auto kReplace = json::error_handler_t::replace;
+  std::string text;
   if (as_json) {
-    std::cout << j.dump() << "\n";
-    return;
+    text = j.dump(-1, ' ', false, kReplace) + "\n";
+  } else {
+    for (const auto& [k, v] : j.items())
+      text += k + ": " + (v.is_string() ? oms::internal::OneLine(v.get<std::string>()) : v.dump(-1, ' ', false, kReplace)) + "\n";
   }
-  for (const auto& [k, v] : j.items()) std::cout << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+  std::cout << text;
 }
 
 json ObjectJson(const BoxParams& p) {
@@ -96,7 +104,10 @@ std::string OutcomeName(oms::mechanics::StaticOutcome o) {
 }
 
 json PredictStatic(const BoxModel& model, oms::models::Face face, double height, double force, double offset) {
-  if (force < 0) throw std::invalid_argument("--force must be >= 0 N, got " + std::to_string(force));
+  // beyond a meganewton the products of the model overflow long before they mean anything for a box
+  if (!(force >= 0.0 && force <= 1e6)) {
+    throw std::invalid_argument("--force must be in [0, 1e6] N, got " + oms::internal::Str(force));
+  }
   const auto fp = model.PointOnFace(face, offset, height);
   const Eigen::Vector3d f_O(force * fp.n_in_O.x(), force * fp.n_in_O.y(), 0.0);
   const auto pred = model.topple_slide().Predict(fp.p_OP, f_O);
@@ -484,10 +495,12 @@ std::optional<std::vector<double>> ParseNumbers(const std::string& text, std::si
 }
 
 // "X,Y,YAW" with X, Y in metres and YAW in degrees
+// "X,Y,YAW" [m, m, deg] in W: a pose on a table near the robot (|X|, |Y| <= 100 m), a yaw of at most one turn
 oms::geometry::Pose2 ParsePose(const std::string& text, const char* flag) {
   const auto v = ParseNumbers(text, 3);
-  if (!v) {
-    throw std::invalid_argument(std::string(flag) + ": expected X,Y,YAW (metres, metres, degrees), got '" + text + "'");
+  if (!v || !(std::abs((*v)[0]) <= 100.0) || !(std::abs((*v)[1]) <= 100.0) || !(std::abs((*v)[2]) <= 360.0)) {
+    throw std::invalid_argument(std::string(flag) + ": expected X,Y,YAW (metres, metres, degrees; |X|, |Y| <= 100, "
+                                "|YAW| <= 360), got '" + text + "'");
   }
   return {(*v)[0], (*v)[1], (*v)[2] / kDeg};
 }
@@ -750,10 +763,8 @@ oms::sim::ControlledPushRequest BenchTrial(const Instance& inst, oms::sim::Truth
   return q;
 }
 
-// --threads: the given count, or every core
-int BenchThreads(int threads) {
-  return std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
-}
+// --threads: the given count, or every core; no more than one per push
+int BenchThreads(int threads, std::size_t pushes) { return oms::internal::WorkerCount(threads, pushes, "--threads"); }
 
 // runs every request on `n_threads` threads (request i on thread i mod n): its result, or the message of what it threw
 void RunPushes(const std::vector<oms::sim::ControlledPushRequest>& reqs, int n_threads,
@@ -787,7 +798,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
                   int threads, bool list_trials, int pokes, bool arm, bool impedance, const std::string& estimator,
                   const BeliefOptions& belief, int plan_exact_checks, double plan_saturation_weight,
                   const std::string& camera_calibration, const std::string& poke_at) {
-  if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
+  oms::internal::CheckedTrials(trials, "--trials");
   const Instance inst = ResolveInstance(object, belief);
   const BoxParams& p = inst.truth;
   const auto kind = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
@@ -806,7 +817,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().plan_saturation_weight = plan_saturation_weight;
     ApplyCameraCalibration(calibration, reqs.back());
   }
-  const int n_threads = BenchThreads(threads);
+  const int n_threads = BenchThreads(threads, reqs.size());
   std::vector<oms::sim::ControlledPushResult> res;
   std::vector<std::string> errors;
   RunPushes(reqs, n_threads, res, errors);
@@ -870,7 +881,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
 // kind the outcomes, the limit violations and the ride-through rate among the pushes that reach without the fault
 json BenchFaults(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
                  int threads, const std::string& kinds_text, bool list_trials) {
-  if (trials < 1) throw std::invalid_argument("--trials must be >= 1");
+  oms::internal::CheckedTrials(trials, "--trials");
   std::vector<oms::sim::Fault::Kind> kinds;
   if (kinds_text.empty()) {
     kinds = oms::sim::AllFaultKinds();
@@ -931,9 +942,9 @@ json BenchFaults(const std::string& object, int trials, const std::string& world
       }
     }
   }
-  const int n_threads = BenchThreads(threads);
   std::vector<oms::sim::ControlledPushRequest> reqs;
   for (const Job& job : jobs) reqs.push_back(job.q);
+  const int n_threads = BenchThreads(threads, reqs.size());
   std::vector<oms::sim::ControlledPushResult> res;
   std::vector<std::string> errors;
   RunPushes(reqs, n_threads, res, errors);
@@ -1351,8 +1362,21 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "oms: error: " << e.what() << " (see oms --help)\n";
+    std::cerr << "oms: error: " << oms::internal::OneLine(e.what()) << " (see oms --help)\n";
     return 2;
+  }
+  // an option followed by another instead of its value (`--log --json`) takes the other as its value: no option of
+  // oms has a value that starts with "--", so that is a missing value, not a file named "--json"
+  for (const CLI::App* sub : app.get_subcommands()) {
+    for (const CLI::Option* opt : sub->get_options()) {
+      for (const std::string& value : opt->results()) {
+        if (value.rfind("--", 0) == 0) {
+          std::cerr << "oms: error: " << opt->get_name() << ": got '" << oms::internal::OneLine(value)
+                    << "' for its value: the value is missing (see oms --help)\n";
+          return 2;
+        }
+      }
+    }
   }
 
   try {
@@ -1443,7 +1467,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "oms: error: " << e.what() << "\n";
+    std::cerr << "oms: error: " << oms::internal::OneLine(e.what()) << "\n";
     return 1;
   }
 }

@@ -197,6 +197,9 @@ MitPushFile ReadMitPushFile(const std::string& path) {
   }
   if (pid == 0) {
     close(fds[0]);
+    // the library crashing dies plainly, by its signal, which the parent reports: the parent's handlers (a crash
+    // reporter, a sanitizer's report, a fuzzer saving its input) are not the reading child's to run
+    for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(sig, SIG_DFL);
     SendAnswer(fds[1], path);
     close(fds[1]);
     _exit(0);  // no exit handlers: they belong to the parent

@@ -14,6 +14,7 @@ constexpr double kShoulderHeightM = 0.31;
 // home: finger down above (0.75, −0.2, 1.0), found by VFclik from a bent-elbow seed (docs/robot.md)
 constexpr double kHome[7] = {0.4777, 1.1980, 0.4820, -1.5375, 2.4617, -1.5508, 0.3947};
 constexpr double kMaxReachM = 0.40 + 0.39 + 0.078 + 0.06 + 0.1408;
+constexpr double kMaxObstacleSizeM = 100.0;
 
 void CheckRequest(const ReachRequest& r) {
   std::ostringstream msg;
@@ -37,6 +38,17 @@ void CheckRequest(const ReachRequest& r) {
       if (!o.p_WO.allFinite() || !(o.radius_m > 0.0) || !std::isfinite(o.radius_m)) {
         msg << "reach: obstacle must have a finite centre and radius > 0, got (" << o.p_WO.x() << ", " << o.p_WO.y()
             << ", " << o.p_WO.z() << ") r = " << o.radius_m;
+        break;
+      }
+      // a room around the robot: beyond it distances lose their digits (and overflow when squared)
+      if (!(o.p_WO.cwiseAbs().maxCoeff() <= kMaxObstacleSizeM) || !(o.radius_m <= kMaxObstacleSizeM)) {
+        msg << "reach: obstacle centre and radius must be within " << kMaxObstacleSizeM << " m, got ("
+            << o.p_WO.x() << ", " << o.p_WO.y() << ", " << o.p_WO.z() << ") r = " << o.radius_m;
+        break;
+      }
+      if ((r.p_WT_goal - o.p_WO).norm() <= o.radius_m + r.safety_margin_m) {
+        msg << "reach: the goal lies inside an obstacle's safety sphere (radius " << o.radius_m << " m + margin "
+            << r.safety_margin_m << " m): no motion can reach it";
         break;
       }
     }
@@ -81,6 +93,18 @@ ReachResult RunReachFrom(const ReachRequest& request, const KinematicChain& arm,
   CheckRequest(request);
   ReachResult result;
   const Eigen::Matrix3d R_WG = request.R_WG ? *request.R_WG : FingerDownOrientation();
+
+  // the repellers push out of their safety spheres: a fingertip that starts inside one has no way out
+  const Eigen::Vector3d p_WT_start = arm.CalcPose(q_start).translation();
+  for (const ReachObstacle& o : request.obstacles) {
+    if ((p_WT_start - o.p_WO).norm() <= o.radius_m + request.safety_margin_m) {
+      std::ostringstream msg;
+      msg << "reach: the fingertip starts inside an obstacle's safety sphere (centre (" << o.p_WO.x() << ", "
+          << o.p_WO.y() << ", " << o.p_WO.z() << ") m, radius " << o.radius_m << " m + margin "
+          << request.safety_margin_m << " m)";
+      throw std::invalid_argument(msg.str());
+    }
+  }
 
   // out of reach: farther from the shoulder than the stretched arm
   const Eigen::Vector3d p_WS = arm.X_WR() * Eigen::Vector3d(0, 0, kShoulderHeightM);

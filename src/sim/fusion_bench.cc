@@ -11,6 +11,7 @@
 #include "oms/prediction/push_predictor.h"
 #include "oms/sim/controlled_push.h"
 #include "oms/sim/random.h"
+#include "internal/workers.h"
 
 namespace oms::sim {
 namespace {
@@ -93,11 +94,10 @@ TrialErrors RunTrial(const FusionBenchOptions& o, int k) {
 }  // namespace
 
 FusionBenchResult RunFusionBench(const FusionBenchOptions& o) {
-  if (o.trials < 1) throw std::invalid_argument("fusion bench: trials must be >= 1");
+  internal::CheckedTrials(o.trials, "fusion bench: trials");
   if (!(o.mismatch >= 0.0 && o.mismatch < 1.0)) throw std::invalid_argument("fusion bench: mismatch must be in [0, 1)");
   std::vector<TrialErrors> per(static_cast<std::size_t>(o.trials));
-  const int n_threads =
-      std::max(1, o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()));
+  const int n_threads = internal::WorkerCount(o.threads, per.size(), "fusion bench");
   std::vector<std::thread> pool;
   std::vector<std::string> errors(static_cast<std::size_t>(n_threads));
   for (int t = 0; t < n_threads; ++t) {

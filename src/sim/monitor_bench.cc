@@ -11,6 +11,7 @@
 #include "oms/control/push_task.h"
 #include "oms/models/object_catalog.h"
 #include "oms/sim/random.h"
+#include "internal/workers.h"
 
 namespace oms::sim {
 namespace {
@@ -277,7 +278,7 @@ MonitoredPush RunMonitoredPush(ControlledPushRequest q, const prediction::PoseFi
 }
 
 void MonitorBenchOptions::Validate() const {
-  if (trials < 1) throw std::invalid_argument("--trials must be >= 1, got " + std::to_string(trials));
+  internal::CheckedTrials(trials, "--trials");
   if (!(mismatch >= 0.0 && mismatch < 1.0)) {
     throw std::invalid_argument("mismatch must be in [0, 1), got " + internal::Str(mismatch));
   }
@@ -325,8 +326,7 @@ MonitorBenchResult RunMonitorBench(const MonitorBenchOptions& options) {
   // every (object, trial) pair is independent: threads take them round-robin, results land by index
   const std::size_t per_object = static_cast<std::size_t>(options.trials);
   std::vector<TrialOutcome> outcomes(objects.size() * per_object);
-  const int n_threads = std::max(1, options.threads > 0 ? options.threads
-                                                        : static_cast<int>(std::thread::hardware_concurrency()));
+  const int n_threads = internal::WorkerCount(options.threads, outcomes.size(), "monitor bench");
   result.threads = n_threads;
   std::vector<std::thread> pool;
   for (int t = 0; t < n_threads; ++t) {

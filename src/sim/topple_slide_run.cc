@@ -31,8 +31,9 @@ void ValidateRequest(const ToppleSlideRequest& q) {
   q.finger.Validate();
   const bool slide = q.mode == mechanics::PushMode::kSlide;
   if (slide) {
-    Check(std::isfinite(q.distance_m) && q.distance_m > 0.0,
-          "slide distance_m must be a finite number > 0 [m], got " + Str(q.distance_m));
+    Check(std::isfinite(q.distance_m) && q.distance_m > 0.0 && q.distance_m <= kMaxSlideDistanceM,
+          "slide distance_m must be in (0, " + Str(kMaxSlideDistanceM) + "] m (the simulated table), got " +
+              Str(q.distance_m));
   } else {
     Check(q.world == TruthKind::kMujoco,
           "topple needs the 'mujoco' world: the '" + std::string(TruthKindName(q.world)) +

@@ -282,7 +282,7 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"predict-static ice-tea --face top --height 0.1 --force 1 --json", 1, "unknown face 'top'"},
       {"predict-static ice-tea --face -x --height 0.5 --force 1 --json", 1, "height must be within the face"},
       {"predict-static ice-tea --face -x --height nan --force 1 --json", 1, "finite"},
-      {"predict-static ice-tea --face -x --height 0.1 --force -3 --json", 1, "--force must be >= 0"},
+      {"predict-static ice-tea --face -x --height 0.1 --force -3 --json", 1, "--force must be in [0, 1e6] N"},
       {"predict-static ice-tea --face -x --height 0.1 --json", 2, "--force"},
       {"predict-static ice-tea --face -x --height abc --force 1 --json", 2, "--height"},
       {"plan-height ice-tea --mode fly --json", 2, "fly"},
@@ -323,6 +323,19 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"reach 0.75,-0.2,0.9 --obstacle 1,1,1 --json", 1, "--obstacle: expected X,Y,Z,R"},
       {"reach 0.75,-0.2,0.9 --obstacle 1,1,1,0 --json", 1, "radius must be > 0"},
       {"reach 0.75,-0.2,0.9 --urdf /nonexistent.urdf --json", 1, "/nonexistent.urdf"},
+      // found by the mutation test (tests/cli/cli_mutation_slow_test.cc)
+      {"reach 0.6,-0.4,0.9 --obstacle 0.68,-0.3,0.95,1e308 --json", 1, "within 100 m"},
+      {"reach 0.6,-0.4,0.9 --obstacle 0.6,-0.4,0.9,0.01 --json", 1, "the goal lies inside an obstacle's safety sphere"},
+      {"bench control --object ice-tea --trials 1 --threads 2147483647 --json", 1, "threads must be in [0, 256]"},
+      {"bench control --object ice-tea --trials 2000000 --json", 1, "--trials must be in [1, 1000000]"},
+      {"slide ice-tea --distance 100 --json", 1, "distance_m must be in (0, 1.5] m"},
+      {"push ice-tea --from 0.9,-0.2,1e308 --to 0.7,-0.1,0 --json", 1, "|YAW| <= 360"},
+      {"push ice-tea --from 1e308,-0.2,0 --to 0.7,-0.1,0 --json", 1, "--from: expected X,Y,YAW"},
+      {"predict-static ice-tea --face -x --height 0.1 --force 1e308 --json", 1, "--force must be in [0, 1e6] N"},
+      {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --log --json", 2, "--log: got '--json' for its value"},
+      {"explore ice-tea --repeat 1 --save --db /proc/nonexistent/kb.db --json", 1, "--db: no directory"},
+      // a name with a control character and a newline (made by the shell's printf): quoted back on one line
+      {"describe \"$(printf 'x\\001\\ny')\" --json", 1, "unknown object 'x\\x01\\ny'"},
   };
   for (const auto& c : cases) {
     const CliRun r = Oms(c.args);

@@ -47,6 +47,32 @@ TEST(ReachTest, FiveHundredFingerDownTargetsAboveTheTable) {
   EXPECT_GE(reached, 495);
 }
 
+// found by the command-line mutation test: an obstacle around the fingertip or the goal, or one of 1e308 m, ran the
+// 5 s and reported NaN positions; now one message naming the problem
+TEST(ReachTest, AnObstacleAroundTheStartOrTheGoalOrBeyondTheRoomIsRefused) {
+  const auto message = [](const ReachObstacle& o, const Eigen::Vector3d& goal) {
+    ReachRequest request;
+    request.urdf_path = kUrdf;
+    request.p_WT_goal = goal;
+    request.obstacles.push_back(o);
+    try {
+      RunReach(request);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("<accepted>");
+  };
+  const Eigen::Vector3d goal(0.60, -0.45, 0.95);
+  // the goal within radius + margin (3 cm) of the centre
+  EXPECT_NE(message({goal + Eigen::Vector3d(0.05, 0, 0), 0.025}, goal).find("goal lies inside"), std::string::npos);
+  // the home fingertip, near (0.75, −0.2, 1.0), inside the safety sphere
+  EXPECT_NE(message({Eigen::Vector3d(0.75, -0.2, 1.0), 0.05}, goal).find("starts inside"), std::string::npos);
+  EXPECT_NE(message({Eigen::Vector3d(0.75, -0.2, 1.0), 1e308}, goal).find("within 100 m"), std::string::npos);
+  EXPECT_NE(message({Eigen::Vector3d(1e300, 0, 0), 0.1}, goal).find("within 100 m"), std::string::npos);
+  // just outside both safety spheres: accepted (it runs)
+  EXPECT_EQ(message({goal + Eigen::Vector3d(0.06, 0, 0), 0.025}, goal), "<accepted>");
+}
+
 TEST(ReachTest, ObstacleBetweenStartAndGoalIsAvoided) {
   // the home tip is near (0.75, −0.2, 1.0); the goal is 30 cm away with a sphere on the straight line
   ReachRequest request;

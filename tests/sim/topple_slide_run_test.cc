@@ -132,7 +132,9 @@ TEST(ToppleSlideRunTest, QuasiStaticWorldSlidesAndSaysItCannotTip) {
 }
 
 TEST(ToppleSlideRunTest, RejectsBadInput) {
-  for (double d : {0.0, -0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+  // beyond the table (1.5 m) a slide is a typo that would run for hours (100 m: the mutation test's hang)
+  for (double d : {0.0, -0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1.51,
+                   100.0, 1e308}) {
     ToppleSlideRequest q = Request("ice-tea", PushMode::kSlide, d);
     try {
       RunToppleSlide(q);

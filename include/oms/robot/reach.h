@@ -67,7 +67,8 @@ Eigen::VectorXd HomeJointAngles();
 Eigen::Matrix3d FingerDownOrientation();
 
 /// Runs the reach in simulation (kinematic arm: q ← q + q̇ dt), from HomeJointAngles().
-/// @throws std::invalid_argument for a non-finite goal or obstacle, radius ≤ 0, dt ≤ 0, time limit ≤ 0;
+/// @throws std::invalid_argument for a non-finite goal or obstacle, radius ≤ 0, an obstacle centre or radius beyond
+///         100 m, a goal or a start fingertip inside an obstacle's safety sphere, dt ≤ 0, time limit ≤ 0;
 ///         std::runtime_error for a missing/malformed URDF.
 ReachResult RunReach(const ReachRequest& request);
 

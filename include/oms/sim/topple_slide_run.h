@@ -16,10 +16,14 @@ namespace oms::sim {
 
 /// `oms slide` / `oms topple` (seed sec. 5.1): plan the pushing height with PlanPushHeight and execute the push in a
 /// simulated world. See docs/topple_slide.md, "Executing it in MuJoCo".
+/// The longest slide a ToppleSlideRequest asks for [m]: the simulated table is 1.6 m deep.
+inline constexpr double kMaxSlideDistanceM = 1.5;
+
 struct ToppleSlideRequest {
   models::BoxParams object;
   mechanics::PushMode mode = mechanics::PushMode::kSlide;
-  /// Slide only: how far the finger pushes, measured from the face's initial position [m] (finite, > 0). The object
+  /// Slide only: how far the finger pushes, measured from the face's initial position [m] (in (0, kMaxSlideDistanceM],
+  /// the length of the simulated table). The object
   /// ends about this far from its start (less the finger's contact depth, ≈ 0.8 mm in MuJoCo).
   double distance_m = 0.1;
   /// Topple only: give up when the finger has pushed this far past the face's initial position without the box
@@ -99,7 +103,7 @@ Scenario MakeToppleSlideScenario(const ToppleSlideRequest& request, const mechan
 /// stream "topple_slide" with the result.
 /// An infeasible plan is not an error: the result has feasible = false and note = the planner's message.
 /// @throws std::invalid_argument with one message for bad input: invalid object params, distance_m (slide) not
-///         finite or ≤ 0, topple_max_push_m < 0 or not finite, speed not finite, ≤ 0 or above the finger's limit,
+///         in (0, kMaxSlideDistanceM], topple_max_push_m < 0 or not finite, speed not finite, ≤ 0 or above the finger's limit,
 ///         gap_m or settle_s negative or not finite, a topple in a world other than mujoco.
 /// @throws std::runtime_error if MuJoCo goes unstable.
 ToppleSlideResult RunToppleSlide(const ToppleSlideRequest& request, JsonlLog* log = nullptr);
