@@ -64,6 +64,14 @@ inline std::vector<MutationBase> MutationBases() {
        {"bench", "faults", "--object", "ice-tea", "--trials", "1", "--faults", "camera_dropout", "--threads", "1",
         "--world", "ellipsoid", "--json"},
        true},
+      {"bench_fusion",
+       {"bench", "fusion", "--object", "ice-tea", "--trials", "1", "--threads", "1", "--world", "ellipsoid", "--seed",
+        "2", "--plot", "plot.svg", "--json"},
+       true},
+      {"bench_monitor",
+       {"bench-monitor", "--object", "ice-tea", "--trials", "1", "--threads", "1", "--seed", "2", "--perturbations",
+        "1", "--mismatch", "0.1", "--model-error", "0.1", "--false-alarm", "0.001", "--json"},
+       true},
       {"explore", {"explore", "ice-tea", "--repeat", "1", "--seed", "2", "--save", "--db", "kb.db", "--json"}, true},
   };
 }
