@@ -471,9 +471,17 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
           Finish("lost_contact", t_s);
           break;
         }
-        // approach again where the finger is now on the same face
         const Eigen::Vector2d p_OF = X.TransformToChild(p_WF_.head<2>());
         const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OF);
+        // shoved away from the face (or the object pushed from it): the point it would come back to is wherever the
+        // shove left it, maybe by a corner; choose the point and the push again, as after a poke
+        if ((p_OF - bp.point).norm() - r > params_.replace_after_loss_gap_m &&
+            replacements_ < params_.max_replacements) {
+          ++replacements_;
+          Replace(point_->edge, t_s, /*disturbed=*/true);
+          break;
+        }
+        // approach again where the finger is now on the same face
         if (bp.edge == point_->edge) point_->p_OC = bp.point;
         phase_ = TaskPhase::kApproach;
         phase_start_s_ = t_s;

@@ -124,6 +124,9 @@ struct PushTaskParams {
   double approach_speed_mps = 0.015;  ///< straight approach until touch [m/s]
   double touch_force_N = 0.2;         ///< |f − tare| above this is touch [N]
   double lost_contact_s = 0.3;        ///< no touch this long while pushing: approach again
+  /// … straight back to the face where the finger is, unless it is farther than this from the face (shoved away):
+  /// then re-place it as after a poke — back off, a new pushing point and plan for the object's pose, approach [m]
+  double replace_after_loss_gap_m = 0.01;
   double retreat_m = 0.02;            ///< back off this far after stopping [m]
   double time_limit_s = 60.0;
   /// stop ("leaving") when the object is this much farther from the goal than it has been during the push, and
