@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -18,7 +19,6 @@
 #include <fstream>
 #include <iterator>
 #include <random>
-#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -237,6 +237,22 @@ inline bool HasNullInAnArray(const nlohmann::json& j, std::string* where, const 
   return false;
 }
 
+/// The first word of `text` that is "nan", "inf" or "infinity" (any case; words are runs of letters, digits and
+/// '_'), or "". (No std::regex: GCC 12 warns inside it under the sanitizers' -O2.)
+inline std::string NonFiniteWord(const std::string& text) {
+  std::string word;
+  const auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; };
+  for (size_t i = 0; i <= text.size(); ++i) {
+    if (i < text.size() && is_word(text[i])) {
+      word += static_cast<char>(std::tolower(static_cast<unsigned char>(text[i])));
+      continue;
+    }
+    if (word == "nan" || word == "inf" || word == "infinity") return word;
+    word.clear();
+  }
+  return "";
+}
+
 /// The rules every run keeps, bad command line or not: it ends by itself in time, by exit (no signal), with 0, 1
 /// (bad input) or 2 (bad usage); a refusal prints nothing on stdout and exactly one line "oms: error: ..." on
 /// stderr; a success prints nothing on stderr, with --json exactly one JSON object on one line with no NaN among its
@@ -262,16 +278,14 @@ inline void CheckMutant(const Mutant& m, const ArgvRun& r) {
     std::string where;
     EXPECT_FALSE(HasNullInAnArray(j, &where)) << "a NaN at " << where << ": " << cmd;
   } else {
-    static const std::regex non_finite(R"((^|[^A-Za-z_])-?(nan|inf)([^A-Za-z_]|$))", std::regex::icase);
     // the arguments themselves may be quoted back (a file named "nan" that could not be read)
     std::string text = r.out;
     for (const auto& a : m.args) {
       if (a.empty()) continue;
       for (size_t at = text.find(a); at != std::string::npos; at = text.find(a, at)) text.erase(at, a.size());
     }
-    std::smatch match;
-    EXPECT_FALSE(std::regex_search(text, match, non_finite)) << "a NaN or inf in the text: " << cmd << "\n"
-                                                              << match.str();
+    const std::string word = NonFiniteWord(text);
+    EXPECT_EQ(word, "") << "a NaN or inf in the text: " << cmd;
   }
 }
 
