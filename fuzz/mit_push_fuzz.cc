@@ -30,6 +30,11 @@ void Clean(const oms::prediction::RecordedStream& s, const char* what) {
 
 }  // namespace
 
+// libhdf5 asks malloc for whatever a damaged size field says (172 GB, 230 TB): the reading child must see malloc
+// refuse, as it does without the sanitizers, not ASan report it, which runs libFuzzer's death callback in the child
+// and saves the input as a crash of the fuzzer's own (the child's death is already the answer: an error line)
+extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path =
       (std::filesystem::temp_directory_path() / ("oms_fuzz_mit_" + std::to_string(getpid()) + ".h5")).string();
