@@ -3,6 +3,7 @@
 // The valid command lines whose mutants tests/cli/cli_mutation*_test.cc run, one per subcommand and use, with the
 // files they read made in a scratch directory.
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <ostream>
@@ -76,41 +77,43 @@ inline std::vector<MutationBase> MutationBases() {
   };
 }
 
-/// The files the bases read, made once per test process: an object, a scenario, a recording, a log, a knowledge base.
+/// The files a base command line reads, made in a scratch directory: an object, a scenario and a recording (copies),
+/// and only if the line names them a log and a knowledge base (each a simulated run: seconds under the sanitizers).
 class MutationFiles {
  public:
-  static const MutationFiles& Get() {
-    static const MutationFiles files;
-    return files;
-  }
-  std::string dir;
-  std::vector<std::string> inputs;  ///< the files no mutant may change
-
- private:
-  MutationFiles() {
-    dir = Scratch("mutation");
-    std::filesystem::create_directories(dir);
+  explicit MutationFiles(const std::vector<std::string>& base) {
     namespace fs = std::filesystem;
+    dir = Scratch("mutation");
+    fs::create_directories(dir);
     const fs::path src(OMS_SOURCE_DIR);
     fs::copy_file(src / "examples/objects/bar.yaml", fs::path(dir) / "bar.yaml", fs::copy_options::overwrite_existing);
     fs::copy_file(src / "examples/scenarios/push_ellipsoid.yaml", fs::path(dir) / "scenario.yaml",
                   fs::copy_options::overwrite_existing);
     fs::copy_file(src / "fuzz/corpus/mit_push/with_wrench.h5", fs::path(dir) / "rec.h5",
                   fs::copy_options::overwrite_existing);
-    const ArgvRun log = RunOmsArgv({"push", "ice-tea", "--from", "0.9,-0.2,0", "--to", "0.7,-0.1,0", "--world",
-                                    "ellipsoid", "--camera-calibration", "none", "--log", "log.jsonl", "--json"},
-                                   dir, 600);
-    EXPECT_EQ(log.status, 0) << log.err;
-    fs::remove(fs::path(dir) / "kb.db");
-    const ArgvRun kb = RunOmsArgv({"explore", "ice-tea", "--repeat", "1", "--save", "--db", "kb.db", "--json"}, dir, 600);
-    EXPECT_EQ(kb.status, 0) << kb.err;
-    for (const char* f : {"bar.yaml", "scenario.yaml", "rec.h5", "log.jsonl"}) inputs.push_back(dir + "/" + f);
+    for (const char* f : {"bar.yaml", "scenario.yaml", "rec.h5"}) inputs.push_back(dir + "/" + f);
+    const auto names = [&](const char* file) { return std::find(base.begin(), base.end(), file) != base.end(); };
+    if (names("log.jsonl")) {
+      const ArgvRun log = RunOmsArgv({"push", "ice-tea", "--from", "0.9,-0.2,0", "--to", "0.7,-0.1,0", "--world",
+                                      "ellipsoid", "--camera-calibration", "none", "--log", "log.jsonl", "--json"},
+                                     dir, 600);
+      EXPECT_EQ(log.status, 0) << log.err;
+      inputs.push_back(dir + "/log.jsonl");
+    }
+    if (names("kb.db")) {
+      fs::remove(fs::path(dir) / "kb.db");
+      const ArgvRun kb =
+          RunOmsArgv({"explore", "ice-tea", "--repeat", "1", "--save", "--db", "kb.db", "--json"}, dir, 600);
+      EXPECT_EQ(kb.status, 0) << kb.err;
+    }
   }
+  std::string dir;
+  std::vector<std::string> inputs;  ///< the files no mutant may change
 };
 
 /// Runs every mutant and checks the rules, then that no input file changed.
-inline void RunMutants(const std::vector<Mutant>& mutants, double timeout_s) {
-  const MutationFiles& files = MutationFiles::Get();
+inline void RunMutants(const std::vector<std::string>& base, const std::vector<Mutant>& mutants, double timeout_s) {
+  const MutationFiles files(base);
   std::vector<std::string> before;
   for (const auto& f : files.inputs) before.push_back(FileBytes(f));
   int refused = 0;

@@ -12,7 +12,7 @@ class CliMutation : public ::testing::TestWithParam<MutationBase> {};
 TEST_P(CliMutation, EveryArgumentMutatedIsRefusedInOneLineOrRunsSoundly) {
   const auto mutants = oms::testing::SystematicMutants(GetParam().args);
   ASSERT_GT(mutants.size(), 10u);
-  oms::testing::RunMutants(mutants, 120);
+  oms::testing::RunMutants(GetParam().args, mutants, 120);
 }
 
 INSTANTIATE_TEST_SUITE_P(Commands, CliMutation, ::testing::ValuesIn(oms::testing::MutationBases()),

@@ -12,7 +12,7 @@ TEST_P(CliMutationSample, RandomMutantsAreRefusedInOneLineOrRunSoundly) {
   const MutationBase& base = GetParam();
   const auto mutants = oms::testing::RandomMutants(base.args, base.simulates ? 6 : 16,
                                                    std::hash<std::string>{}(base.name));
-  oms::testing::RunMutants(mutants, 300);
+  oms::testing::RunMutants(base.args, mutants, 300);
 }
 
 INSTANTIATE_TEST_SUITE_P(Commands, CliMutationSample, ::testing::ValuesIn(oms::testing::MutationBases()),
