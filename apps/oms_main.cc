@@ -494,7 +494,6 @@ std::optional<std::vector<double>> ParseNumbers(const std::string& text, std::si
   return v;
 }
 
-// "X,Y,YAW" with X, Y in metres and YAW in degrees
 // "X,Y,YAW" [m, m, deg] in W: a pose on a table near the robot (|X|, |Y| <= 100 m), a yaw of at most one turn
 oms::geometry::Pose2 ParsePose(const std::string& text, const char* flag) {
   const auto v = ParseNumbers(text, 3);
