@@ -32,9 +32,9 @@ inline int WorkerCount(int requested, std::size_t jobs, const std::string& what)
     throw std::invalid_argument(what + ": threads must be in [0, " + std::to_string(kMaxWorkerThreads) +
                                 "] (0: every core), got " + std::to_string(requested));
   }
-  const int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
-  return static_cast<int>(std::clamp<std::size_t>(std::min<std::size_t>(static_cast<std::size_t>(std::max(n, 1)), jobs),
-                                                  1, static_cast<std::size_t>(kMaxWorkerThreads)));
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());  // 0 if unknown
+  const int n = std::clamp(requested > 0 ? requested : cores, 1, kMaxWorkerThreads);
+  return static_cast<int>(std::max<std::size_t>(1, std::min(static_cast<std::size_t>(n), jobs)));
 }
 
 }  // namespace oms::internal

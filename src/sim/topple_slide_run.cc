@@ -32,7 +32,7 @@ void ValidateRequest(const ToppleSlideRequest& q) {
   const bool slide = q.mode == mechanics::PushMode::kSlide;
   if (slide) {
     Check(std::isfinite(q.distance_m) && q.distance_m > 0.0 && q.distance_m <= kMaxSlideDistanceM,
-          "slide distance_m must be in (0, " + Str(kMaxSlideDistanceM) + "] m (the simulated table), got " +
+          "slide distance_m must be in (0, " + Str(kMaxSlideDistanceM) + "] m (the workspace), got " +
               Str(q.distance_m));
   } else {
     Check(q.world == TruthKind::kMujoco,

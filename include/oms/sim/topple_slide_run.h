@@ -14,17 +14,17 @@
 
 namespace oms::sim {
 
-/// `oms slide` / `oms topple` (seed sec. 5.1): plan the pushing height with PlanPushHeight and execute the push in a
-/// simulated world. See docs/topple_slide.md, "Executing it in MuJoCo".
-/// The longest slide a ToppleSlideRequest asks for [m]: the simulated table is 1.6 m deep.
+/// The longest slide a ToppleSlideRequest asks for [m]: a longer one cannot stay in the default workspace
+/// (sim::DefaultWorkspaceMin/Max: x 0–1.6 m) and is a typo, not a task.
 inline constexpr double kMaxSlideDistanceM = 1.5;
 
+/// `oms slide` / `oms topple` (seed sec. 5.1): plan the pushing height with PlanPushHeight and execute the push in a
+/// simulated world. See docs/topple_slide.md, "Executing it in MuJoCo".
 struct ToppleSlideRequest {
   models::BoxParams object;
   mechanics::PushMode mode = mechanics::PushMode::kSlide;
-  /// Slide only: how far the finger pushes, measured from the face's initial position [m] (in (0, kMaxSlideDistanceM],
-  /// the length of the simulated table). The object
-  /// ends about this far from its start (less the finger's contact depth, ≈ 0.8 mm in MuJoCo).
+  /// Slide only: how far the finger pushes, measured from the face's initial position [m] (in (0, kMaxSlideDistanceM]).
+  /// The object ends about this far from its start (less the finger's contact depth, ≈ 0.8 mm in MuJoCo).
   double distance_m = 0.1;
   /// Topple only: give up when the finger has pushed this far past the face's initial position without the box
   /// tipping over [m]; 0 picks the object's height (far more than any catalog box needs).
