@@ -198,9 +198,45 @@ json LimitSurfaceReport(const BoxModel& model, int grid, int samples) {
                                                                            p.weight_N(), grid);
   const oms::mechanics::ExactLimitSurface exact(pressure, mu);
   const auto dev = oms::mechanics::CompareLimitSurfaces(exact, model.limit_surface(), samples);
+  // each face at its centre (the foot of O): how much more the exact surface turns the object than the ellipse,
+  // near a translation (closed form, per unit of the contact's lateral speed) and at the finger cone's two edges
+  // (μ_k of the finger; docs/limit_surface.md, "Turning at a contact")
+  json faces = json::array();
+  const oms::geometry::Polygon& outline = model.support_O();
+  const Eigen::Matrix2d J = model.CalcPressureSecondMoment();
+  const double c = model.limit_surface().c();
+  const double mu_f = p.mu_finger.mu_kinetic;
+  for (int e = 0; e < outline.size(); ++e) {
+    const Eigen::Vector2d a = outline.vertex(e), b = outline.vertex(e + 1);
+    const Eigen::Vector2d t_edge = (b - a).normalized();
+    const Eigen::Vector2d n(-t_edge.y(), t_edge.x());  // inward: the outline is counter-clockwise
+    const Eigen::Vector2d t(-n.y(), n.x());
+    const Eigen::Vector2d p_OC = a + t_edge * (-a).dot(t_edge);  // the foot of O
+    const double r = p_OC.norm();
+    const double c2_h = n.dot(J * n);
+    json edge_turns = json::array();
+    for (int side : {1, -1}) {
+      const auto turn = oms::mechanics::CompareTurningAtContact(exact, model.limit_surface(), p_OC, n, n + side * mu_f * t);
+      if (!turn.converged) throw std::runtime_error("limit-surface: the exact turn at a face did not converge");
+      edge_turns.push_back({{"side", side > 0 ? "+t" : "-t"},
+                            {"turn_exact_per_m", turn.turn_exact_per_m},
+                            {"turn_ellipsoid_per_m", turn.turn_ellipsoid_per_m},
+                            {"lateral_exact", turn.lateral_exact},
+                            {"lateral_ellipsoid", turn.lateral_ellipsoid}});
+    }
+    faces.push_back({{"edge", e},
+                     {"n_in_O", {n.x() + 0.0, n.y() + 0.0}},  // no −0
+                     {"r_m", r},
+                     {"c_m", c},
+                     {"c_translation_m", std::sqrt(c2_h)},
+                     {"near_translation_turn_ratio", (c * c + r * r) / (c2_h + r * r)},
+                     {"mu_finger", mu_f},
+                     {"cone_edge", edge_turns}});
+  }
   return {{"object", p.name},
           {"grid", grid},
           {"samples", dev.samples},
+          {"faces", faces},
           {"ellipsoid_f_max_N", model.limit_surface().f_max()},
           {"ellipsoid_m_max_Nm", model.limit_surface().m_max()},
           {"exact_f_max_N", exact.f_max()},

@@ -99,6 +99,31 @@ TEST(Cli, LimitSurfaceReportsTheDeviation) {
   EXPECT_GT(j["twist_angle_max_deg"].get<double>(), j["twist_angle_mean_deg"].get<double>());
 }
 
+// the faces of the cereal box: near a translation the exact surface turns it (c² + r²)/(c_h² + r²) times faster than
+// the ellipse, c_h² = l²/12 along the push (uniform pressure): 3.67 on the long faces (pushed across, r = 26 mm,
+// l = 52 mm), 0.96 on the short ones; at the finger cone's edges the exact turn is larger too, less so
+TEST(Cli, LimitSurfaceReportsHowTheExactSurfaceTurnsAtEachFace) {
+  const json j = Json("limit-surface cereal --grid 48 --samples 50 --json");
+  ASSERT_EQ(j["faces"].size(), 4u);
+  const double c = j["faces"][0]["c_m"].get<double>();
+  for (const json& f : j["faces"]) {
+    const double r = f["r_m"].get<double>();
+    const bool long_face = r < 0.05;
+    const double l = long_face ? 0.052 : 0.192;  // the extent along the push
+    EXPECT_NEAR(f["c_translation_m"].get<double>(), l / std::sqrt(12.0), 1e-9);
+    EXPECT_NEAR(f["near_translation_turn_ratio"].get<double>(), (c * c + r * r) / (l * l / 12.0 + r * r), 1e-9);
+    EXPECT_NEAR(f["near_translation_turn_ratio"].get<double>(), long_face ? 3.67 : 0.96, 0.01);
+    ASSERT_EQ(f["cone_edge"].size(), 2u);
+    for (const json& e : f["cone_edge"]) {
+      const double exact = e["turn_exact_per_m"].get<double>(), ellipse = e["turn_ellipsoid_per_m"].get<double>();
+      // the + edge pushes the contact along +t and turns the object clockwise
+      EXPECT_EQ(exact < 0.0, e["side"] == "+t");
+      EXPECT_GT(exact / ellipse, 1.1);
+      EXPECT_LT(exact / ellipse, f["near_translation_turn_ratio"].get<double>() + (long_face ? 0.0 : 0.5));
+    }
+  }
+}
+
 TEST(Cli, DemoRunsTheMainJobAndItsChecksAgree) {
   const json j = Json("demo --json");
   ASSERT_EQ(j["objects"].size(), 3u);

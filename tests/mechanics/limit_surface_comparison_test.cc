@@ -1,5 +1,7 @@
 #include "oms/mechanics/limit_surface_comparison.h"
 
+#include <cmath>
+
 #include <iomanip>
 #include <iostream>
 #include <stdexcept>
@@ -7,6 +9,11 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "oms/models/box_model.h"
+#include "oms/models/object_catalog.h"
+#include "oms/sim/exact_sliding_physics.h"
+#include "test_util.h"
 
 namespace oms::mechanics {
 namespace {
@@ -74,6 +81,76 @@ TEST(LimitSurfaceComparisonTest, ThrowsWithoutSamples) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("samples must be >= 1, got 0"));
   }
+}
+
+// The turn at a contact (CompareTurningAtContact) against the simulator's exact solver, an independent method on
+// the same integral: a finger moving far beyond the cone slips and pushes on the cone's edge, and
+// ExactSlidingPhysics::Solve finds the twist by Newton on (V, λ) with its own Jacobian. The catalog's cereal box (the
+// long face, centre and 20 mm off) and ice-tea box, μ = their fingers' μ_k, both edges
+TEST(LimitSurfaceComparisonTest, TurnAtTheConeEdgeMatchesTheSimulatorsExactSolver) {
+  struct Case {
+    const char* object;
+    double offset_m;
+  };
+  for (const Case& k : {Case{"cereal", 0.0}, Case{"cereal", 0.02}, Case{"ice-tea", 0.0}, Case{"ice-tea", 0.03}}) {
+    const models::BoxParams p = models::ResolveObject(k.object);
+    const models::BoxModel model(p);
+    const auto pressure = PressureDistribution::Uniform(model.support_O(), p.weight_N(), 48);
+    const ExactLimitSurface exact(pressure, p.mu_table.mu_kinetic);
+    const double mu = p.mu_finger.mu_kinetic;
+    sim::ExactSlidingPhysics physics(pressure, sim::TableFriction(p.mu_table), FrictionCoefficients{mu, mu});
+    const Eigen::Vector2d p_OC(-0.5 * p.dimensions_m.x(), k.offset_m), n(1.0, 0.0), t(0.0, 1.0);
+    for (int side : {1, -1}) {
+      const ContactTurning turn = CompareTurningAtContact(exact, model.limit_surface(), p_OC, n, n + side * mu * t);
+      ASSERT_TRUE(turn.converged) << k.object;
+      physics.ResetWarmStart();
+      const sim::ContactSolution sol = physics.Solve(geometry::Pose2(), p_OC, n, 0.02 * n + side * 0.2 * t);
+      ASSERT_EQ(sol.mode, side > 0 ? ContactMode::kSlidingPositive : ContactMode::kSlidingNegative) << k.object;
+      const Eigen::Vector2d v_C = sol.V_WO_O.v + sol.V_WO_O.w * Eigen::Vector2d(-p_OC.y(), p_OC.x());
+      const double turn_sim = sol.V_WO_O.w / v_C.dot(n);
+      EXPECT_NEAR(turn.turn_exact_per_m, turn_sim, 1e-3 * std::abs(turn_sim) + 1e-6)
+          << k.object << " offset " << k.offset_m << " side " << side;
+      EXPECT_NEAR(turn.lateral_exact, v_C.dot(t) / v_C.dot(n), 1e-3) << k.object;
+    }
+  }
+}
+
+// Near a translation (a force almost along n at a face centre, F = n + ε t) the exact surface turns by
+// −r ε / (hᵀJh) per metre (J the pressure's second moment, docs/limit_surface.md "Near a pure translation"), the
+// ellipse by −r ε / c²: 11.7 times less on the cereal box's long face, 3.64 times less per unit of the contact's
+// lateral speed (l₂). At the cone's edge the two come closer: 11.0 against 7.1 rad/m at μ = 0.72 (a scratch sweep of
+// sticking pushes on ExactSlidingPhysics gave 10.9 by interpolation)
+TEST(LimitSurfaceComparisonTest, TurnNearATranslationFollowsTheSecondMomentAndTheGapNarrowsAtTheConeEdge) {
+  const models::BoxParams p = models::ResolveObject("cereal");
+  const models::BoxModel model(p);
+  const auto pressure = PressureDistribution::Uniform(model.support_O(), p.weight_N(), 64);
+  const ExactLimitSurface exact(pressure, p.mu_table.mu_kinetic);
+  const double r = 0.5 * p.dimensions_m.x();
+  const Eigen::Vector2d p_OC(-r, 0.0), n(1.0, 0.0), t(0.0, 1.0);
+  const double eps = 1e-3;
+  const ContactTurning near = CompareTurningAtContact(exact, model.limit_surface(), p_OC, n, n + eps * t);
+  ASSERT_TRUE(near.converged);
+  const double c2_h = n.dot(model.CalcPressureSecondMoment() * n);
+  const double c2 = model.limit_surface().c() * model.limit_surface().c();
+  EXPECT_NEAR(near.turn_exact_per_m, -r * eps / c2_h, 0.01 * r * eps / c2_h);
+  EXPECT_NEAR(near.turn_ellipsoid_per_m, -r * eps / c2, 1e-6 * r * eps / c2);
+  const ContactTurning edge = CompareTurningAtContact(exact, model.limit_surface(), p_OC, n, n + 0.72 * t);
+  ASSERT_TRUE(edge.converged);
+  EXPECT_NEAR(edge.turn_exact_per_m, -10.9, 0.2);
+  EXPECT_NEAR(edge.turn_ellipsoid_per_m, -7.1, 0.1);
+  std::cout << "[ turn ] cereal long face centre, at the edge mu = 0.72: exact " << edge.turn_exact_per_m
+            << " rad/m (lateral " << edge.lateral_exact << "), ellipsoid " << edge.turn_ellipsoid_per_m
+            << " rad/m (lateral " << edge.lateral_ellipsoid << ")\n";
+  // per unit of the contact's lateral speed (a sticking finger's command) the ratio is l₂'s, (c² + r²)/(hᵀJh + r²)
+  const double per_lateral = (near.turn_exact_per_m / near.lateral_exact) /
+                             (near.turn_ellipsoid_per_m / near.lateral_ellipsoid);
+  EXPECT_NEAR(per_lateral, (c2 + r * r) / (c2_h + r * r), 0.01 * (c2 + r * r) / (c2_h + r * r));
+  EXPECT_NEAR(per_lateral, 3.64, 0.05);
+  // and the input it refuses
+  EXPECT_THAT(oms::testing::ThrownMessage([&] {
+                CompareTurningAtContact(exact, model.limit_surface(), p_OC, n, -n);
+              }),
+              HasSubstr("must press"));
 }
 
 }  // namespace

@@ -23,4 +23,26 @@ struct LimitSurfaceDeviation {
 LimitSurfaceDeviation CompareLimitSurfaces(const ExactLimitSurface& exact, const EllipsoidalLimitSurface& ellipse,
                                            int samples);
 
+/// How far the two surfaces turn an object pushed by a point finger at one contact (docs/limit_surface.md, "Turning
+/// at a contact"): the finger at p_OC on a face with inward normal n pushes with a force along F (in O); the turn is
+/// ω per metre the object's material point at the contact advances along n, ω / (v_C·n) [rad/m], CCW +.
+/// For a sticking finger the force is inside the friction cone; at its edge F = n ± μ t (t = ẑ × n) this is the
+/// largest turn that side of the cone allows at that contact.
+struct ContactTurning {
+  double turn_exact_per_m = 0.0;      ///< on the exact surface [rad/m]
+  double turn_ellipsoid_per_m = 0.0;  ///< on the ellipse (closed form, eq. 4.7) [rad/m]
+  /// the contact point's lateral speed per unit normal speed, (v_C·t)/(v_C·n), on the exact surface and on the ellipse
+  double lateral_exact = 0.0, lateral_ellipsoid = 0.0;
+  bool converged = false;  ///< the exact twist was found (Newton on the contact velocity from the ellipse's twist)
+  int iterations = 0;
+};
+
+/// The exact twist is the one whose load (exact.CalcWrench) is a positive multiple of the pure force F at p_OC: two
+/// equations (no torque about C, the force along F) in the contact velocity v_C = n + a t and ω, solved by damped
+/// Newton with a central-difference Jacobian from the ellipse's answer. Allocation-free.
+/// @throws std::invalid_argument for non-finite input, a zero normal, or a force that does not press (F·n ≤ 0).
+ContactTurning CompareTurningAtContact(const ExactLimitSurface& exact, const EllipsoidalLimitSurface& ellipse,
+                                       const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in_O,
+                                       const Eigen::Vector2d& F_dir_O);
+
 }  // namespace oms::mechanics
