@@ -690,12 +690,20 @@ json CameraCalibrationJson(const CameraCalibrationChoice& c) {
           {"residual_yaw_deg", R.theta() * kDeg}};
 }
 
+oms::control::TurnModel ParseTurnModel(const std::string& name) {
+  if (name == "ellipsoid") return oms::control::TurnModel::kEllipsoid;
+  if (name == "cone-edge") return oms::control::TurnModel::kConeEdgeFit;
+  throw std::invalid_argument("--turn-model must be ellipsoid or cone-edge, got '" + name + "'");
+}
+
 json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
                     bool arm, bool impedance, const std::string& estimator, const BeliefOptions& belief,
                     const std::string& html, int plan_exact_checks, double plan_saturation_weight,
-                    const std::string& camera_calibration, const std::string& workspace = "") {
+                    const std::string& camera_calibration, const std::string& workspace = "",
+                    const std::string& turn_model = "ellipsoid") {
   oms::sim::ControlledPushRequest q;
+  q.task.controller.turn_model = ParseTurnModel(turn_model);
   if (!workspace.empty()) std::tie(q.workspace_min_W_m, q.workspace_max_W_m) = ParseWorkspace(workspace);
   q.plan_exact_checks = plan_exact_checks;
   q.plan_saturation_weight = plan_saturation_weight;
@@ -756,6 +764,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   j["mismatch"] = mismatch;
   j["plan_exact_checks"] = q.plan_exact_checks;
   j["plan_saturation_weight"] = q.plan_saturation_weight;
+  j["turn_model"] = oms::control::ToString(q.task.controller.turn_model);
   j["estimator"] = oms::control::ToString(q.task.estimator);
   j["log"] = log_path.empty() ? json(nullptr) : json(log_path);
   j["truth_seed"] = belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr);
@@ -832,8 +841,10 @@ double Percentile(std::vector<double> v, double p) {
 json BenchControl(const std::string& object, int trials, const std::string& world, long long seed, double mismatch,
                   int threads, bool list_trials, int pokes, bool arm, bool impedance, const std::string& estimator,
                   const BeliefOptions& belief, int plan_exact_checks, double plan_saturation_weight,
-                  const std::string& camera_calibration, const std::string& poke_at) {
+                  const std::string& camera_calibration, const std::string& poke_at,
+                  const std::string& turn_model = "ellipsoid") {
   oms::internal::CheckedTrials(trials, "--trials");
+  const oms::control::TurnModel turn = ParseTurnModel(turn_model);
   const Instance inst = ResolveInstance(object, belief);
   const BoxParams& p = inst.truth;
   const auto kind = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
@@ -850,6 +861,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().task.estimator = oms::control::ParsePoseEstimator(estimator);
     reqs.back().plan_exact_checks = plan_exact_checks;
     reqs.back().plan_saturation_weight = plan_saturation_weight;
+    reqs.back().task.controller.turn_model = turn;
     ApplyCameraCalibration(calibration, reqs.back());
   }
   const int n_threads = BenchThreads(threads, reqs.size());
@@ -907,6 +919,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"believed_sources", inst.sources},
             {"plan_exact_checks", plan_exact_checks},
             {"plan_saturation_weight", plan_saturation_weight},
+            {"turn_model", oms::control::ToString(turn)},
             {"camera_calibration", CameraCalibrationJson(calibration)}};
   if (list_trials) j["trial_results"] = list;
   return j;
@@ -1252,6 +1265,11 @@ int main(int argc, char** argv) {
                    "with --from/--to: rank the planner's passing pushes by their final error plus this times the share "
                    "of the push clipped to the motion cone (default 1; 0: by the final error alone)")
       ->check(CLI::Range(0.0, 100.0));
+  std::string push_turn_model = "ellipsoid";
+  push->add_option("--turn-model", push_turn_model,
+                   "with --from/--to: what the law turns the box by: ellipsoid (the model's one c, default) or "
+                   "cone-edge (per face, the c that matches the exact surface's turn at the finger cone's edge)")
+      ->check(CLI::IsMember({"ellipsoid", "cone-edge"}));
   bool push_arm = false;
   push->add_flag("--arm", push_arm, "with --from/--to: push through the simulated arm (VFclik IK, force from joint torques)");
   bool push_impedance = false;
@@ -1313,6 +1331,11 @@ int main(int argc, char** argv) {
                     "control: rank the planner's passing pushes by their final error plus this times the share of the "
                     "push clipped to the motion cone (default 1; 0: by the final error alone)")
       ->check(CLI::Range(0.0, 100.0));
+  std::string bench_turn_model = "ellipsoid";
+  bench->add_option("--turn-model", bench_turn_model,
+                    "control: what the law turns the box by: ellipsoid (the model's one c, default) or cone-edge (per "
+                    "face, the c that matches the exact surface's turn at the finger cone's edge; docs/control.md)")
+      ->check(CLI::IsMember({"ellipsoid", "cone-edge"}));
   bench->add_flag("--list", bench_list, "control, faults: include every trial's result");
   std::string bench_faults;
   bench->add_option("--faults", bench_faults, "faults: the fault kinds, comma-separated (default all: camera_dropout, "
@@ -1452,7 +1475,7 @@ int main(int argc, char** argv) {
                                                    bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
                                                    bench_estimator, bench_belief, bench_exact_checks,
                                                    bench_saturation_weight, bench_camera_calibration,
-                                                   bench_poke_at)
+                                                   bench_poke_at, bench_turn_model)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -1482,7 +1505,7 @@ int main(int argc, char** argv) {
         if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
                              push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks,
-                             push_saturation_weight, push_camera_calibration, push_workspace);
+                             push_saturation_weight, push_camera_calibration, push_workspace, push_turn_model);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

@@ -7,7 +7,10 @@
 #include <stdexcept>
 
 #include "internal/format.h"
+#include "oms/mechanics/exact_limit_surface.h"
+#include "oms/mechanics/limit_surface_comparison.h"
 #include "oms/mechanics/motion_cone.h"
+#include "oms/mechanics/pressure_distribution.h"
 
 namespace oms::control {
 namespace {
@@ -118,6 +121,35 @@ double AuxiliaryDirectionRate(double x, double y, double phi, double k, double f
   return k * (x * std::sin(phi) - y * std::cos(phi)) / std::max(x * x + k * k * y * y, floor_sq);
 }
 
+const char* ToString(TurnModel model) {
+  switch (model) {
+    case TurnModel::kEllipsoid: return "ellipsoid";
+    case TurnModel::kConeEdgeFit: return "cone-edge";
+  }
+  return "?";
+}
+
+double ConeFriction(const models::BoxModel& model, const PushControllerParams& params) {
+  const auto& mu = model.params().mu_finger;
+  return (1.0 - params.cone_margin) *
+         (mu.mu_kinetic + params.cone_static_share * std::max(0.0, mu.mu_static - mu.mu_kinetic));
+}
+
+std::vector<double> CalcTurnModelFaceC2(const models::BoxModel& model, const PushControllerParams& params) {
+  if (params.turn_model == TurnModel::kEllipsoid) return {};
+  const models::BoxParams& p = model.params();
+  constexpr int kCells = 32;
+  const mechanics::PressureDistribution pressure =
+      p.com_offset_m.head<2>().isZero()
+          ? mechanics::PressureDistribution::Uniform(model.support_O(), p.weight_N(), kCells)
+          : mechanics::PressureDistribution::Linear(model.support_O(), Eigen::Vector2d::Zero(), p.weight_N(), kCells);
+  // the twist's direction does not depend on a uniform table friction: any μ > 0 integrates the same surface shape
+  const mechanics::ExactLimitSurface exact(pressure, std::max(p.mu_table.mu_kinetic, 1e-3));
+  const double mu = ConeFriction(model, params);
+  if (!(mu > 0.0)) return {};
+  return mechanics::CalcConeEdgeFittedC2(exact, model.limit_surface(), model.support_O(), mu);
+}
+
 const char* ToString(Guidance guidance) {
   switch (guidance) {
     case Guidance::kPlannedPath: return "path";
@@ -166,21 +198,27 @@ PushController::PushController(const models::BoxModel& model, const PushControll
     : model_(model),
       params_(params),
       c2_(model.sliding().c() * model.sliding().c()),
-      mu_eff_((1.0 - params.cone_margin) *
-              (model.params().mu_finger.mu_kinetic +
-               params.cone_static_share *
-                   std::max(0.0, model.params().mu_finger.mu_static - model.params().mu_finger.mu_kinetic))) {
+      mu_eff_(ConeFriction(model, params)) {
   params_.Validate();
+  c2_face_ = CalcTurnModelFaceC2(model, params_);
+}
+
+mechanics::MotionCone PushController::ConeAt(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in,
+                                             int edge) const {
+  if (c2_face_.empty()) return model_.sliding().CalcMotionCone(p_OC, n_in, mu_eff_);
+  // the cone of that face's ellipsoid: B = 2(c² I + r⊥ r⊥ᵀ) depends on f_max and m_max through c only
+  const mechanics::PlanarSlidingModel face(1.0, std::sqrt(C2OfEdge(edge)));
+  return face.CalcMotionCone(p_OC, n_in, mu_eff_);
 }
 
 double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
   const double r = p_OC.norm();
   if (!(r > 1e-9)) return 0.0;
-  const double k = c2_ + r * r;
   // per unit forward speed, the lateral interval the cone allows; the smaller side bounds the symmetric capacity
   const Eigen::Vector2d h = -p_OC / r;
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
-  const mechanics::MotionCone cone = model_.sliding().CalcMotionCone(p_OC, -bp.normal, mu_eff_);
+  const double k = C2OfEdge(bp.edge) + r * r;
+  const mechanics::MotionCone cone = ConeAt(p_OC, -bp.normal, bp.edge);
   const LateralInterval s = CalcLateralInterval(cone, h);
   const double s_sym = std::max(0.0, std::min(-s.lo, s.hi));
   return r / k * s_sym;
@@ -191,9 +229,9 @@ double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) 
   if (!(r > 1e-9)) return 0.0;
   const Eigen::Vector2d h = -p_OC / r;
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
-  const mechanics::MotionCone cone = model_.sliding().CalcMotionCone(p_OC, -bp.normal, mu_eff_);
+  const mechanics::MotionCone cone = ConeAt(p_OC, -bp.normal, bp.edge);
   const LateralInterval s = CalcLateralInterval(cone, h);
-  const double l2 = r / (c2_ + r * r);
+  const double l2 = r / (C2OfEdge(bp.edge) + r * r);
   // ω = −l₂ v_l: a left turn (κ > 0) needs s < 0, a right one s > 0
   return std::max(0.0, turn > 0 ? -l2 * s.lo : l2 * s.hi);
 }
@@ -233,7 +271,7 @@ PushPlan PushController::PlanPath(const geometry::Pose2& X_WO, const Eigen::Vect
   const double r = p_OC_end.norm();
   const Eigen::Vector2d h_O = -p_OC_end / r;
   plan.h_angle_rad = std::atan2(h_O.y(), h_O.x());
-  plan.p_OP0 = (c2_ / r) * h_O;
+  plan.p_OP0 = (C2OfEdge(outline.NearestBoundaryPoint(p_OC_end).edge) / r) * h_O;
   plan.curvature_max = MaxCurvature(p_OC);
   if (!(std::max(CurvatureCapacity(p_OC, 1), CurvatureCapacity(p_OC, -1)) > 1e-6)) return plan;
   // from the nonholonomic point of the contact now (the point the law steers) to the goal of the point of the
@@ -241,7 +279,7 @@ PushPlan PushController::PlanPath(const geometry::Pose2& X_WO, const Eigen::Vect
   const double r_now = p_OC.norm();
   const Eigen::Vector2d h_now = -p_OC / r_now;
   PathPose start, goal;
-  start.p = X_WO * ((c2_ / r_now) * h_now);
+  start.p = X_WO * ((C2OfEdge(bp.edge) / r_now) * h_now);
   start.psi = X_WO.theta() + std::atan2(h_now.y(), h_now.x());
   goal.p = X_WG * plan.p_OP0;
   goal.psi = X_WG.theta() + plan.h_angle_rad;
@@ -356,11 +394,12 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   const Eigen::Vector2d n_in = -bp.normal;
   const double r = std::max(p_OC.norm(), 1e-6);
   const Eigen::Vector2d h_O = -p_OC / r;
-  const double k_r = c2_ + r * r;
+  const double c2 = C2OfEdge(bp.edge);
+  const double k_r = c2 + r * r;
   const double l2 = r / k_r;
 
   // the nonholonomic point P = O + (c²/r) h and its goal; the unicycle frame of the goal: x along ψ_g
-  const Eigen::Vector2d p_OP = (c2_ / r) * h_O;
+  const Eigen::Vector2d p_OP = (c2 / r) * h_O;
   const Eigen::Vector2d P_W = X_WO * p_OP;
   const Eigen::Vector2d P_goal_W = X_WG * p_OP;
   const double h_angle = std::atan2(h_O.y(), h_O.x());
@@ -403,7 +442,7 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
 
   // the cone at this contact: lateral speeds per unit forward speed it allows, shrunk near a face end on the side
   // the finger would slip towards
-  const mechanics::MotionCone cone = model_.sliding().CalcMotionCone(p_OC, n_in, mu_eff_);
+  const mechanics::MotionCone cone = ConeAt(p_OC, n_in, bp.edge);
   LateralInterval s = CalcLateralInterval(cone, h_O);
   const double kappa_max = l2 * std::max(1e-3, std::min(-s.lo, s.hi));
   if (params_.corner_margin_m > 0.0) {

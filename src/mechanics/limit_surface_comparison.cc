@@ -127,4 +127,35 @@ ContactTurning CompareTurningAtContact(const ExactLimitSurface& exact, const Ell
   return out;
 }
 
+std::vector<double> CalcConeEdgeFittedC2(const ExactLimitSurface& exact, const EllipsoidalLimitSurface& ellipse,
+                                         const geometry::Polygon& outline_O, double mu) {
+  if (!(std::isfinite(mu) && mu > 0.0)) {
+    throw std::invalid_argument("CalcConeEdgeFittedC2: mu must be finite and > 0, got " + std::to_string(mu));
+  }
+  std::vector<double> out;
+  out.reserve(static_cast<std::size_t>(outline_O.size()));
+  const double c2_ellipse = ellipse.c() * ellipse.c();
+  for (int e = 0; e < outline_O.size(); ++e) {
+    const Eigen::Vector2d a = outline_O.vertex(e), b = outline_O.vertex(e + 1);
+    const Eigen::Vector2d t_edge = (b - a).normalized();
+    const Eigen::Vector2d n(-t_edge.y(), t_edge.x());  // inward: the interior is on the left
+    const Eigen::Vector2d t(-n.y(), n.x());
+    const Eigen::Vector2d p_OC = a + t_edge * (-a).dot(t_edge);  // the foot of O on the face's line
+    const double r = p_OC.norm();
+    double sum = 0.0;
+    int count = 0;
+    if (r > 1e-9) {
+      for (int side : {1, -1}) {
+        const ContactTurning turn = CompareTurningAtContact(exact, ellipse, p_OC, n, n + side * mu * t);
+        if (turn.converged && std::abs(turn.turn_exact_per_m) > 1e-12) {
+          sum += r * mu / std::abs(turn.turn_exact_per_m);
+          ++count;
+        }
+      }
+    }
+    out.push_back(count > 0 ? sum / count : c2_ellipse);
+  }
+  return out;
+}
+
 }  // namespace oms::mechanics

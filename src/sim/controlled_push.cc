@@ -138,6 +138,10 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
                 options);
     arm_stats.Observe(*arm, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   }
+  // GCC 12 at -O2/-O3 reports the copied optional<CameraReading> of `r` below as maybe uninitialized once Scenario
+  // holds one more vector (a false positive: std::optional's payload is read only when engaged)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
   const auto step_world = [&](const Eigen::Vector3d& v_cmd) -> Readings {
     if (!arm) return world.Step(v_cmd);
     // the object pushes the tip back with −f (f: the finger's force on the object); a joint-impedance arm gives way
@@ -152,6 +156,7 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     }
     return r;
   };
+#pragma GCC diagnostic pop
   std::int64_t push_steps = 0, slip_steps = 0, cone_steps = 0;
   std::vector<Eigen::Vector3d> arm_points_W;  // logged arm drawing (joint origins)
   Readings readings;
@@ -283,6 +288,7 @@ Scenario MakeControlledScenario(const ControlledPushRequest& q) {
   s.finger_height_m = plan.feasible ? plan.height_m : 0.3 * q.believed.dimensions_m.z();
   s.finger_height_m = std::min(s.finger_height_m, 0.9 * q.truth.dimensions_m.z());
   const control::PushController controller(believed, q.task.controller);
+  if (q.world == TruthKind::kEllipsoid) s.ellipsoid_face_c2_m2 = q.own_model_face_c2_m2;
   const control::PushingPoint pp =
       q.task.face_edge >= 0 ? control::CalcPushingPointOnFace(believed.support_O(), q.task.face_edge,
                                                               q.task.push_angle_rad, q.task.controller.corner_margin_m)
@@ -375,6 +381,8 @@ ControlledPushRequest Nominal(const ControlledPushRequest& q) {
   ControlledPushRequest nominal = q;
   nominal.truth = q.believed;
   nominal.world = TruthKind::kEllipsoid;
+  // the law's own surface: one c, or one per face
+  nominal.own_model_face_c2_m2 = control::CalcTurnModelFaceC2(models::BoxModel(q.believed), q.task.controller);
   nominal.perturbations.clear();
   nominal.faults.clear();
   nominal.arm = false;  // the planner's own model has a free finger

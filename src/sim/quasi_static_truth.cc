@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace oms::sim {
 namespace {
@@ -28,23 +29,42 @@ void QuasiStaticOptions::Validate() const {
   if (!std::isfinite(touch_tolerance_m) || touch_tolerance_m < 0) fail("touch_tolerance_m", touch_tolerance_m, ">= 0");
 }
 
-EllipsoidSlidingPhysics::EllipsoidSlidingPhysics(const models::BoxModel& model)
+EllipsoidSlidingPhysics::EllipsoidSlidingPhysics(const models::BoxModel& model, const std::vector<double>& face_c2_m2)
     : limit_surface_(model.limit_surface()),
       sliding_(model.limit_surface()),
       mu_finger_kinetic_(model.params().mu_finger.mu_kinetic),
       mu_finger_static_(std::max(model.params().mu_finger.mu_static, model.params().mu_finger.mu_kinetic)),
       static_to_kinetic_(model.params().mu_table.mu_kinetic > 0
                              ? model.params().mu_table.mu_static / model.params().mu_table.mu_kinetic
-                             : 1.0) {}
+                             : 1.0),
+      outline_O_(model.support_O()) {
+  if (face_c2_m2.empty()) return;
+  if (static_cast<int>(face_c2_m2.size()) != outline_O_.size()) {
+    throw std::invalid_argument("EllipsoidSlidingPhysics: " + std::to_string(face_c2_m2.size()) +
+                                " face c² for an outline of " + std::to_string(outline_O_.size()) + " edges");
+  }
+  const double f_max = limit_surface_.f_max();
+  for (double c2 : face_c2_m2) {
+    if (!(std::isfinite(c2) && c2 > 0.0)) {
+      throw std::invalid_argument("EllipsoidSlidingPhysics: a face c² must be finite and > 0, got " + std::to_string(c2));
+    }
+    face_limit_surface_.emplace_back(f_max, std::sqrt(c2) * f_max);
+    face_sliding_.emplace_back(f_max, std::sqrt(c2) * f_max);
+  }
+}
 
 ContactSolution EllipsoidSlidingPhysics::Solve(const geometry::Pose2& /*X_WO*/, const Eigen::Vector2d& p_OC,
                                                const Eigen::Vector2d& n_C_O, const Eigen::Vector2d& v_F_O) {
   // stuck: the static cone holds it; once it slips it slides on the kinetic edge until the kinetic cone holds it
+  const int face = face_sliding_.empty() ? -1 : outline_O_.NearestBoundaryPoint(p_OC).edge;
+  const mechanics::PlanarSlidingModel& sliding = face >= 0 ? face_sliding_[static_cast<std::size_t>(face)] : sliding_;
+  const mechanics::EllipsoidalLimitSurface& limit_surface =
+      face >= 0 ? face_limit_surface_[static_cast<std::size_t>(face)] : limit_surface_;
   mechanics::PushResult push =
-      sliding_.CalcPush(p_OC, n_C_O, v_F_O, finger_slipping_ ? mu_finger_kinetic_ : mu_finger_static_);
+      sliding.CalcPush(p_OC, n_C_O, v_F_O, finger_slipping_ ? mu_finger_kinetic_ : mu_finger_static_);
   if (!finger_slipping_ && push.mode != mechanics::ContactMode::kSticking &&
       push.mode != mechanics::ContactMode::kSeparating && mu_finger_static_ > mu_finger_kinetic_) {
-    push = sliding_.CalcPush(p_OC, n_C_O, v_F_O, mu_finger_kinetic_);
+    push = sliding.CalcPush(p_OC, n_C_O, v_F_O, mu_finger_kinetic_);
   }
   finger_slipping_ = push.mode != mechanics::ContactMode::kSticking && push.mode != mechanics::ContactMode::kSeparating;
   ContactSolution s;
@@ -53,7 +73,7 @@ ContactSolution EllipsoidSlidingPhysics::Solve(const geometry::Pose2& /*X_WO*/, 
   s.V_WO_O = push.V_WO_O;
   s.v_slip_O = push.v_slip_O;
   // the load on the surface for this twist; its force part is the finger's force (F_O = C F_C)
-  if (push.V_WO_O.vector().squaredNorm() > 0.0) s.F_C_O = limit_surface_.CalcWrench(push.V_WO_O).f;
+  if (push.V_WO_O.vector().squaredNorm() > 0.0) s.F_C_O = limit_surface.CalcWrench(push.V_WO_O).f;
   s.F_static_C_O = static_to_kinetic_ * s.F_C_O;
   return s;
 }

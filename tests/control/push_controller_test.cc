@@ -7,7 +7,10 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include "oms/mechanics/exact_limit_surface.h"
+#include "oms/mechanics/limit_surface_comparison.h"
 #include "oms/mechanics/motion_cone.h"
+#include "oms/mechanics/pressure_distribution.h"
 #include "oms/models/object_catalog.h"
 #include "oms/sim/random.h"
 
@@ -242,6 +245,43 @@ TEST(PushControllerParams, InvalidFieldsAreNamed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("cone_margin"), std::string::npos);
   }
+}
+
+// TurnModel::kConeEdgeFit: at a face's foot of O the largest turn the law's cone allows is the exact surface's at
+// that cone's edge (the ellipsoid's is 1.55 times smaller on the cereal box's long face at μ_eff = 0.72), and the nonholonomic point
+// moves to O + (c_fit²/r) h. The default law keeps the model's one c.
+TEST(PushController, TheConeEdgeFitTurnsAsFastAsTheExactSurfaceAtTheConeEdge) {
+  const models::BoxModel cereal = Catalog("cereal");
+  PushControllerParams params;
+  const PushController ellipsoid(cereal, params);
+  EXPECT_TRUE(ellipsoid.face_c2().empty());
+  params.turn_model = TurnModel::kConeEdgeFit;
+  const PushController fitted(cereal, params);
+  ASSERT_EQ(fitted.face_c2().size(), 4u);
+  const double mu = ConeFriction(cereal, params);
+  EXPECT_NEAR(mu, std::tan(fitted.ConeHalfAngle()), 1e-12);
+  const auto pressure = mechanics::PressureDistribution::Uniform(cereal.support_O(), cereal.params().weight_N(), 32);
+  const mechanics::ExactLimitSurface exact(pressure, cereal.params().mu_table.mu_kinetic);
+  const double hx = 0.5 * cereal.params().dimensions_m.x(), hy = 0.5 * cereal.params().dimensions_m.y();
+  for (const Eigen::Vector2d& p_OC : {Eigen::Vector2d(-hx, 0.0), Eigen::Vector2d(0.0, -hy)}) {
+    const Eigen::Vector2d n = -p_OC.normalized(), t(-n.y(), n.x());
+    const mechanics::ContactTurning edge =
+        mechanics::CompareTurningAtContact(exact, cereal.limit_surface(), p_OC, n, n + mu * t);
+    ASSERT_TRUE(edge.converged);
+    for (int turn : {1, -1}) {
+      EXPECT_NEAR(fitted.CurvatureCapacity(p_OC, turn), std::abs(edge.turn_exact_per_m),
+                  0.01 * std::abs(edge.turn_exact_per_m));
+      EXPECT_NEAR(ellipsoid.CurvatureCapacity(p_OC, turn), std::abs(edge.turn_ellipsoid_per_m),
+                  0.01 * std::abs(edge.turn_ellipsoid_per_m));
+    }
+  }
+  EXPECT_GT(fitted.CurvatureCapacity(Eigen::Vector2d(-hx, 0.0), 1),
+            1.5 * ellipsoid.CurvatureCapacity(Eigen::Vector2d(-hx, 0.0), 1));
+  // the plan starts at the nonholonomic point of the fitted c
+  const Pose2 X_WO(0.6, -0.2, 0.0), X_WG(0.9, -0.2, 0.0);
+  const PushPlan plan = fitted.PlanPath(X_WO, Eigen::Vector2d(-hx, 0.0), X_WG);
+  ASSERT_TRUE(plan.valid);
+  EXPECT_NEAR(plan.p_OP0.x(), fitted.face_c2()[3] / hx, 1e-9);  // edge 3: the −x face (x = −hx)
 }
 
 }  // namespace

@@ -153,5 +153,38 @@ TEST(LimitSurfaceComparisonTest, TurnNearATranslationFollowsTheSecondMomentAndTh
               HasSubstr("must press"));
 }
 
+// The per-face c² fitted at the cone's edge (CalcConeEdgeFittedC2): the ellipse with that c turns the object at the
+// edge exactly as the exact surface does (both edges, each face), and on the cereal box it is 40 mm on the long faces
+// and 46 mm on the short ones (the model's c: 51 mm)
+TEST(LimitSurfaceComparisonTest, TheConeEdgeFitTurnsAsTheExactSurfaceAtTheEdge) {
+  const models::BoxParams p = models::ResolveObject("cereal");
+  const models::BoxModel model(p);
+  const auto pressure = PressureDistribution::Uniform(model.support_O(), p.weight_N(), 48);
+  const ExactLimitSurface exact(pressure, p.mu_table.mu_kinetic);
+  const double mu = 0.72;
+  const std::vector<double> c2 = CalcConeEdgeFittedC2(exact, model.limit_surface(), model.support_O(), mu);
+  ASSERT_EQ(c2.size(), 4u);
+  const geometry::Polygon& outline = model.support_O();
+  for (int e = 0; e < 4; ++e) {
+    const Eigen::Vector2d a = outline.vertex(e), b = outline.vertex(e + 1);
+    const Eigen::Vector2d t_edge = (b - a).normalized();
+    const Eigen::Vector2d n(-t_edge.y(), t_edge.x()), t(-n.y(), n.x());
+    const Eigen::Vector2d p_OC = a + t_edge * (-a).dot(t_edge);
+    const double f = model.limit_surface().f_max();
+    const EllipsoidalLimitSurface fitted(f, std::sqrt(c2[static_cast<std::size_t>(e)]) * f);
+    for (int side : {1, -1}) {
+      const ContactTurning turn = CompareTurningAtContact(exact, fitted, p_OC, n, n + side * mu * t);
+      ASSERT_TRUE(turn.converged);
+      EXPECT_NEAR(turn.turn_ellipsoid_per_m, turn.turn_exact_per_m, 1e-6 * std::abs(turn.turn_exact_per_m)) << e;
+    }
+    const bool long_face = p_OC.norm() < 0.05;
+    EXPECT_NEAR(std::sqrt(c2[static_cast<std::size_t>(e)]), long_face ? 0.0405 : 0.0463, 0.001) << e;
+  }
+  EXPECT_THAT(oms::testing::ThrownMessage([&] {
+                CalcConeEdgeFittedC2(exact, model.limit_surface(), model.support_O(), 0.0);
+              }),
+              HasSubstr("mu must be"));
+}
+
 }  // namespace
 }  // namespace oms::mechanics

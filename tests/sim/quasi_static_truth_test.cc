@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -172,6 +174,33 @@ TEST(QuasiStaticTruth, RejectsBadOptions) {
   QuasiStaticOptions opt;
   opt.external_force_damping_Nspm = 0.0;
   EXPECT_THROW(EllipsoidTruth(m, opt), std::invalid_argument);
+}
+
+// With one c² per face (the controller's own model under TurnModel::kConeEdgeFit) the face the finger is on sets the
+// ellipse: a push on the −x face moves as the planar sliding model of that face's c, one on the −y face as its own;
+// a list of the wrong length or a non-positive c² is refused
+TEST(EllipsoidSlidingPhysics, EachFaceTurnsByItsOwnC) {
+  const BoxModel m(*FindCatalogObject("cereal"));
+  const std::vector<double> c2 = {0.03 * 0.03, 0.04 * 0.04, 0.035 * 0.035, 0.045 * 0.045};
+  EllipsoidSlidingPhysics physics(m, c2);
+  const double hx = 0.5 * m.params().dimensions_m.x(), hy = 0.5 * m.params().dimensions_m.y();
+  const double f = m.limit_surface().f_max();
+  struct Case {
+    Eigen::Vector2d p_OC, n;
+    int edge;
+  };
+  for (const Case& k : {Case{{-hx, 0.01}, {1.0, 0.0}, 3}, Case{{0.02, -hy}, {0.0, 1.0}, 0}}) {
+    const Eigen::Vector2d v_F = 0.02 * k.n + 0.003 * Eigen::Vector2d(-k.n.y(), k.n.x());
+    const ContactSolution sol = physics.Solve(geometry::Pose2(), k.p_OC, k.n, v_F);
+    ASSERT_EQ(sol.mode, mechanics::ContactMode::kSticking);
+    const mechanics::PlanarSlidingModel face(f, std::sqrt(c2[static_cast<std::size_t>(k.edge)]) * f);
+    const mechanics::PushResult expected = face.CalcPush(k.p_OC, k.n, v_F, m.params().mu_finger.mu_static);
+    EXPECT_NEAR((sol.V_WO_O.vector() - expected.V_WO_O.vector()).norm(), 0.0, 1e-12) << k.edge;
+    const mechanics::PushResult one_c = m.sliding().CalcPush(k.p_OC, k.n, v_F, m.params().mu_finger.mu_static);
+    EXPECT_GT(std::abs(sol.V_WO_O.w - one_c.V_WO_O.w), 0.05 * std::abs(one_c.V_WO_O.w)) << k.edge;
+  }
+  EXPECT_THROW(EllipsoidSlidingPhysics(m, std::vector<double>{1e-3, 1e-3}), std::invalid_argument);
+  EXPECT_THROW(EllipsoidSlidingPhysics(m, std::vector<double>{1e-3, 1e-3, -1.0, 1e-3}), std::invalid_argument);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -58,10 +59,22 @@ enum class Guidance {
 };
 const char* ToString(Guidance guidance);
 
+/// Which surface the law turns the object by (docs/control.md, "Session 14").
+enum class TurnModel {
+  /// the model's ellipsoid: one c for every contact (eq. 5.6)
+  kEllipsoid,
+  /// per face, the ellipsoid whose c makes the turn at the edge of the law's friction cone equal to the exact
+  /// (integrated Coulomb) surface's of the believed object, at the face's foot of O (mechanics::CalcConeEdgeFittedC2):
+  /// on the cereal box's long faces c = 40 mm instead of 51 mm (the exact surface turns it 1.66 times faster there)
+  kConeEdgeFit,
+};
+const char* ToString(TurnModel model);
+
 /// Design parameters of the point-stabilizing law (docs/control.md). Every gain that depends on the object is
 /// derived from the model (c² = m_max²/f_max², the contact's r, the finger friction), not set per object.
 struct PushControllerParams {
   Guidance guidance = Guidance::kAuxiliaryDirection;
+  TurnModel turn_model = TurnModel::kEllipsoid;
   /// the default share of the contact's largest curvature the planned path turns with (the rest is for feedback);
   /// PlanBestPath also tries others
   double plan_curvature_share = 0.5;
@@ -87,6 +100,14 @@ struct PushControllerParams {
   /// @throws std::invalid_argument naming the field.
   void Validate() const;
 };
+
+/// The friction coefficient of the law's cone, μ_eff = (1 − cone_margin)(μ_k + cone_static_share (μ_s − μ_k)) of the
+/// model's finger.
+double ConeFriction(const models::BoxModel& model, const PushControllerParams& params);
+/// The c² [m²] per outline edge the law turns the object by under params.turn_model (empty for kEllipsoid: the
+/// model's one c). kConeEdgeFit integrates the believed support on a 32 × 32 grid (uniform pressure, linear about
+/// O when the centre of mass is off the centre) and fits each face at μ = ConeFriction: about a millisecond.
+std::vector<double> CalcTurnModelFaceC2(const models::BoxModel& model, const PushControllerParams& params);
 
 /// What the law decided at one step.
 enum class PushStatus {
@@ -198,14 +219,23 @@ class PushController {
   double MaxPushAngle() const;
   /// Half-angle of the friction cone the law uses, atan μ_eff = atan((1 − margin) μ_k) [rad].
   double ConeHalfAngle() const { return std::atan(mu_eff_); }
+  /// c² per outline edge the law uses (CalcTurnModelFaceC2; empty: the model's c everywhere) [m²].
+  const std::vector<double>& face_c2() const { return c2_face_; }
   /// The initial pushing point with this controller's margins (CalcInitialPushingPoint).
   PushingPoint InitialPushingPoint(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WG) const;
 
  private:
+  // c² of the face `edge` (params_.turn_model), and the motion cone at p_OC on it
+  double C2OfEdge(int edge) const {
+    return c2_face_.empty() || edge < 0 ? c2_ : c2_face_[static_cast<std::size_t>(edge)];
+  }
+  mechanics::MotionCone ConeAt(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in, int edge) const;
+
   models::BoxModel model_;
   PushControllerParams params_;
   double c2_;
   double mu_eff_;
+  std::vector<double> c2_face_;  // per outline edge under kConeEdgeFit, else empty
 };
 
 }  // namespace oms::control

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <vector>
+
+#include "oms/geometry/polygon.h"
 #include "oms/mechanics/ellipsoidal_limit_surface.h"
 #include "oms/mechanics/exact_limit_surface.h"
 
@@ -44,5 +47,14 @@ struct ContactTurning {
 ContactTurning CompareTurningAtContact(const ExactLimitSurface& exact, const EllipsoidalLimitSurface& ellipse,
                                        const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in_O,
                                        const Eigen::Vector2d& F_dir_O);
+
+/// Per edge of the counter-clockwise outline (edge i from vertex i to i + 1), the c² [m²] of the ellipsoid that turns
+/// the object as fast as the exact surface does when a finger at the face's foot of O pushes on an edge of a friction
+/// cone of coefficient μ: on the ellipsoid that turn is r μ / c² (CompareTurningAtContact), so c² = r μ / |turn|,
+/// the mean over the cone's two edges (docs/limit_surface.md, "Turning at a contact"). A face whose foot is at O, whose
+/// solve does not converge, or whose exact turn is zero keeps the ellipse's c².
+/// @throws std::invalid_argument unless μ is finite and > 0.
+std::vector<double> CalcConeEdgeFittedC2(const ExactLimitSurface& exact, const EllipsoidalLimitSurface& ellipse,
+                                         const geometry::Polygon& outline_O, double mu);
 
 }  // namespace oms::mechanics

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "oms/control/push_task.h"
 #include "oms/geometry/pose2.h"
@@ -47,6 +48,10 @@ struct ControlledPushRequest {
   bool check_feasibility = true;  ///< simulate on the controller's own model first and decline if it fails
   bool plan_candidates = true;    ///< … trying several pushing points and homing gains there, keeping the best
   bool run_declined = false;      ///< push even when declined (to check that declining was honest)
+  /// The planner's own-model runs set this: their `ellipsoid` world turns the object by the controller's turn model
+  /// (control::CalcTurnModelFaceC2 of the believed object: one c² per face under kConeEdgeFit, empty: one c), so
+  /// that the law and its world agree. Leave it empty: the `ellipsoid` truth is the model's one ellipsoid.
+  std::vector<double> own_model_face_c2_m2;
   bool sensor_noise = true;       ///< false: ideal sensors (no noise, bias, latency, drops, outliers, offset)
   ForceSensorParams force_sensor;    ///< the sensors when sensor_noise (defaults: the simulator's)
   FingerSensorParams finger_sensor;

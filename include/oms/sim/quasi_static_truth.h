@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "oms/geometry/polygon.h"
 #include "oms/mechanics/ellipsoidal_limit_surface.h"
@@ -31,9 +32,12 @@ struct QuasiStaticOptions {
 /// The finger's friction has the rule of the exact truth (ExactSlidingPhysics): a stuck finger stays stuck while
 /// the force is inside the μ_s cone, slips on the μ_k edge, re-sticks inside the μ_k cone; separating clears it.
 /// The sliding load is on the kinetic ellipsoid; the break-away load is that load scaled by μs/μk of the table.
+/// With `face_c2_m2` (one c² per outline edge, m²) the face the finger is on sets c (f_max stays the model's): the
+/// controller's own model under control::TurnModel::kConeEdgeFit. Empty: the model's one c.
 class EllipsoidSlidingPhysics final : public SlidingPhysics {
  public:
-  explicit EllipsoidSlidingPhysics(const models::BoxModel& model);
+  /// @throws std::invalid_argument unless face_c2_m2 is empty or holds one finite c² > 0 per outline edge.
+  explicit EllipsoidSlidingPhysics(const models::BoxModel& model, const std::vector<double>& face_c2_m2 = {});
   ContactSolution Solve(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_C_O,
                         const Eigen::Vector2d& v_F_O) override;
   double f_max_kinetic() const override { return limit_surface_.f_max(); }
@@ -46,6 +50,10 @@ class EllipsoidSlidingPhysics final : public SlidingPhysics {
   double mu_finger_static_;
   double static_to_kinetic_;
   bool finger_slipping_ = false;
+  // per outline edge (face_c2_m2), and the outline to find the edge
+  std::vector<mechanics::EllipsoidalLimitSurface> face_limit_surface_;
+  std::vector<mechanics::PlanarSlidingModel> face_sliding_;
+  geometry::Polygon outline_O_;
 };
 
 /// A quasi-static world for a box: the finger sphere touches the box's sides (contact found with the finger radius

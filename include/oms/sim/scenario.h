@@ -75,6 +75,9 @@ struct Scenario {
   CameraParams camera;
   std::vector<Perturbation> perturbations;
   QuasiStaticOptions quasi_static;
+  /// The `ellipsoid` truth with one c² per outline edge [m²] (the controller's own model under
+  /// control::TurnModel::kConeEdgeFit, set by the planner); empty: the model's one c. Not read from YAML.
+  std::vector<double> ellipsoid_face_c2_m2;
   ExactTruthParams exact;
   MujocoOptions mujoco;
 
