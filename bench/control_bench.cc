@@ -10,9 +10,12 @@ namespace {
 
 using oms::geometry::Pose2;
 
+// state.range(0): 0 the ellipsoid law (the default), 1 the law on the per-face cone-edge fit (--turn-model cone-edge)
 void BM_ControlStep(benchmark::State& state) {
   const oms::models::BoxModel model(*oms::models::FindCatalogObject("ice-tea"));
-  const oms::control::PushController controller(model);
+  oms::control::PushControllerParams params;
+  if (state.range(0) == 1) params.turn_model = oms::control::TurnModel::kConeEdgeFit;
+  const oms::control::PushController controller(model, params);
   const Pose2 goal(0.7, -0.12, 0.0);
   // the object part-way to the goal, turned, the finger on its −x face off centre; it creeps each iteration so the
   // law never sees the same input twice
@@ -26,7 +29,7 @@ void BM_ControlStep(benchmark::State& state) {
     benchmark::DoNotOptimize(checksum);
   }
 }
-BENCHMARK(BM_ControlStep);
+BENCHMARK(BM_ControlStep)->Arg(0)->Arg(1);
 
 void BM_TrackerPropagate(benchmark::State& state) {
   const oms::models::BoxModel model(*oms::models::FindCatalogObject("ice-tea"));
