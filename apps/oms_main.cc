@@ -202,30 +202,27 @@ json LimitSurfaceReport(const BoxModel& model, int grid, int samples) {
   // near a translation (closed form, per unit of the contact's lateral speed) and at the finger cone's two edges
   // (μ_k of the finger; docs/limit_surface.md, "Turning at a contact")
   json faces = json::array();
-  const oms::geometry::Polygon& outline = model.support_O();
   const Eigen::Matrix2d J = model.CalcPressureSecondMoment();
   const double c = model.limit_surface().c();
   const double mu_f = p.mu_finger.mu_kinetic;
-  for (int e = 0; e < outline.size(); ++e) {
-    const Eigen::Vector2d a = outline.vertex(e), b = outline.vertex(e + 1);
-    const Eigen::Vector2d t_edge = (b - a).normalized();
-    const Eigen::Vector2d n(-t_edge.y(), t_edge.x());  // inward: the outline is counter-clockwise
-    const Eigen::Vector2d t(-n.y(), n.x());
-    const Eigen::Vector2d p_OC = a + t_edge * (-a).dot(t_edge);  // the foot of O
-    const double r = p_OC.norm();
-    const double c2_h = n.dot(J * n);
+  // (none for a frictionless finger: its cone has no edges to compare)
+  const std::vector<oms::mechanics::FaceTurning> turnings =
+      mu_f > 0.0 ? oms::mechanics::CompareTurningAtFaces(exact, model.limit_surface(), model.support_O(), mu_f)
+                 : std::vector<oms::mechanics::FaceTurning>{};
+  for (const auto& f : turnings) {
+    const double r = f.p_OC.norm();
+    const double c2_h = f.n_in_O.dot(J * f.n_in_O);
     json edge_turns = json::array();
-    for (int side : {1, -1}) {
-      const auto turn = oms::mechanics::CompareTurningAtContact(exact, model.limit_surface(), p_OC, n, n + side * mu_f * t);
-      if (!turn.converged) throw std::runtime_error("limit-surface: the exact turn at a face did not converge");
-      edge_turns.push_back({{"side", side > 0 ? "+t" : "-t"},
-                            {"turn_exact_per_m", turn.turn_exact_per_m},
-                            {"turn_ellipsoid_per_m", turn.turn_ellipsoid_per_m},
-                            {"lateral_exact", turn.lateral_exact},
-                            {"lateral_ellipsoid", turn.lateral_ellipsoid}});
+    for (const auto* turn : {&f.plus, &f.minus}) {
+      if (!turn->converged) throw std::runtime_error("limit-surface: the exact turn at a face did not converge");
+      edge_turns.push_back({{"side", turn == &f.plus ? "+t" : "-t"},
+                            {"turn_exact_per_m", turn->turn_exact_per_m},
+                            {"turn_ellipsoid_per_m", turn->turn_ellipsoid_per_m},
+                            {"lateral_exact", turn->lateral_exact},
+                            {"lateral_ellipsoid", turn->lateral_ellipsoid}});
     }
-    faces.push_back({{"edge", e},
-                     {"n_in_O", {n.x() + 0.0, n.y() + 0.0}},  // no −0
+    faces.push_back({{"edge", f.edge},
+                     {"n_in_O", {f.n_in_O.x() + 0.0, f.n_in_O.y() + 0.0}},  // no −0
                      {"r_m", r},
                      {"c_m", c},
                      {"c_translation_m", std::sqrt(c2_h)},

@@ -271,7 +271,7 @@ PushPlan PushController::PlanPath(const geometry::Pose2& X_WO, const Eigen::Vect
   const double r = p_OC_end.norm();
   const Eigen::Vector2d h_O = -p_OC_end / r;
   plan.h_angle_rad = std::atan2(h_O.y(), h_O.x());
-  plan.p_OP0 = (C2OfEdge(outline.NearestBoundaryPoint(p_OC_end).edge) / r) * h_O;
+  plan.p_OP0 = (C2OfEdge(bp.edge) / r) * h_O;  // the contact rolls along its face: the same face
   plan.curvature_max = MaxCurvature(p_OC);
   if (!(std::max(CurvatureCapacity(p_OC, 1), CurvatureCapacity(p_OC, -1)) > 1e-6)) return plan;
   // from the nonholonomic point of the contact now (the point the law steers) to the goal of the point of the

@@ -127,6 +127,27 @@ ContactTurning CompareTurningAtContact(const ExactLimitSurface& exact, const Ell
   return out;
 }
 
+std::vector<FaceTurning> CompareTurningAtFaces(const ExactLimitSurface& exact, const EllipsoidalLimitSurface& ellipse,
+                                               const geometry::Polygon& outline_O, double mu) {
+  if (!(std::isfinite(mu) && mu > 0.0)) {
+    throw std::invalid_argument("CompareTurningAtFaces: mu must be finite and > 0, got " + std::to_string(mu));
+  }
+  std::vector<FaceTurning> out(static_cast<std::size_t>(outline_O.size()));
+  for (int e = 0; e < outline_O.size(); ++e) {
+    FaceTurning& f = out[static_cast<std::size_t>(e)];
+    const Eigen::Vector2d a = outline_O.vertex(e), b = outline_O.vertex(e + 1);
+    const Eigen::Vector2d t_edge = (b - a).normalized();
+    f.edge = e;
+    f.n_in_O = Eigen::Vector2d(-t_edge.y(), t_edge.x());  // inward: the interior is on the left
+    f.p_OC = a + t_edge * (-a).dot(t_edge);               // the foot of O on the face's line
+    if (!(f.p_OC.norm() > 1e-9)) continue;
+    const Eigen::Vector2d t(-f.n_in_O.y(), f.n_in_O.x());
+    f.plus = CompareTurningAtContact(exact, ellipse, f.p_OC, f.n_in_O, f.n_in_O + mu * t);
+    f.minus = CompareTurningAtContact(exact, ellipse, f.p_OC, f.n_in_O, f.n_in_O - mu * t);
+  }
+  return out;
+}
+
 std::vector<double> CalcConeEdgeFittedC2(const ExactLimitSurface& exact, const EllipsoidalLimitSurface& ellipse,
                                          const geometry::Polygon& outline_O, double mu) {
   if (!(std::isfinite(mu) && mu > 0.0)) {
@@ -135,22 +156,13 @@ std::vector<double> CalcConeEdgeFittedC2(const ExactLimitSurface& exact, const E
   std::vector<double> out;
   out.reserve(static_cast<std::size_t>(outline_O.size()));
   const double c2_ellipse = ellipse.c() * ellipse.c();
-  for (int e = 0; e < outline_O.size(); ++e) {
-    const Eigen::Vector2d a = outline_O.vertex(e), b = outline_O.vertex(e + 1);
-    const Eigen::Vector2d t_edge = (b - a).normalized();
-    const Eigen::Vector2d n(-t_edge.y(), t_edge.x());  // inward: the interior is on the left
-    const Eigen::Vector2d t(-n.y(), n.x());
-    const Eigen::Vector2d p_OC = a + t_edge * (-a).dot(t_edge);  // the foot of O on the face's line
-    const double r = p_OC.norm();
+  for (const FaceTurning& f : CompareTurningAtFaces(exact, ellipse, outline_O, mu)) {
     double sum = 0.0;
     int count = 0;
-    if (r > 1e-9) {
-      for (int side : {1, -1}) {
-        const ContactTurning turn = CompareTurningAtContact(exact, ellipse, p_OC, n, n + side * mu * t);
-        if (turn.converged && std::abs(turn.turn_exact_per_m) > 1e-12) {
-          sum += r * mu / std::abs(turn.turn_exact_per_m);
-          ++count;
-        }
+    for (const ContactTurning& turn : {f.plus, f.minus}) {
+      if (turn.converged && std::abs(turn.turn_exact_per_m) > 1e-12) {
+        sum += f.p_OC.norm() * mu / std::abs(turn.turn_exact_per_m);
+        ++count;
       }
     }
     out.push_back(count > 0 ? sum / count : c2_ellipse);

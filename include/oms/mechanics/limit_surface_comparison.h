@@ -48,6 +48,19 @@ ContactTurning CompareTurningAtContact(const ExactLimitSurface& exact, const Ell
                                        const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in_O,
                                        const Eigen::Vector2d& F_dir_O);
 
+/// The turn at both edges of the cone (F = n ± μ t) at one face's foot of O (the point of the face's line nearest O).
+struct FaceTurning {
+  int edge = -1;                                        ///< outline edge, vertex i to i + 1
+  Eigen::Vector2d p_OC = Eigen::Vector2d::Zero();       ///< the foot of O [m]
+  Eigen::Vector2d n_in_O = Eigen::Vector2d::Zero();     ///< inward unit normal
+  ContactTurning plus, minus;                           ///< force on n + μ t, on n − μ t
+};
+/// CompareTurningAtContact at every face of the counter-clockwise outline; a face whose line passes through O gets
+/// no solve (both turnings left unconverged).
+/// @throws std::invalid_argument unless μ is finite and > 0.
+std::vector<FaceTurning> CompareTurningAtFaces(const ExactLimitSurface& exact, const EllipsoidalLimitSurface& ellipse,
+                                               const geometry::Polygon& outline_O, double mu);
+
 /// Per edge of the counter-clockwise outline (edge i from vertex i to i + 1), the c² [m²] of the ellipsoid that turns
 /// the object as fast as the exact surface does when a finger at the face's foot of O pushes on an edge of a friction
 /// cone of coefficient μ: on the ellipsoid that turn is r μ / c² (CompareTurningAtContact), so c² = r μ / |turn|,
