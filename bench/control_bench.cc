@@ -31,6 +31,19 @@ void BM_ControlStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlStep)->Arg(0)->Arg(1);
 
+// Building the controller: with the cone-edge turn model (state.range(0) = 1) it integrates the believed support
+// (32 × 32) and solves the exact turn at both cone edges of every face; the planner builds one per simulated push
+void BM_ControllerConstruction(benchmark::State& state) {
+  const oms::models::BoxModel model(*oms::models::FindCatalogObject("cereal"));
+  oms::control::PushControllerParams params;
+  if (state.range(0) == 1) params.turn_model = oms::control::TurnModel::kConeEdgeFit;
+  for (auto _ : state) {
+    const oms::control::PushController controller(model, params);
+    benchmark::DoNotOptimize(controller.face_c2().data());
+  }
+}
+BENCHMARK(BM_ControllerConstruction)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 void BM_TrackerPropagate(benchmark::State& state) {
   const oms::models::BoxModel model(*oms::models::FindCatalogObject("ice-tea"));
   oms::control::PoseTracker tracker(model);

@@ -106,7 +106,7 @@ struct PushControllerParams {
 double ConeFriction(const models::BoxModel& model, const PushControllerParams& params);
 /// The c² [m²] per outline edge the law turns the object by under params.turn_model (empty for kEllipsoid: the
 /// model's one c). kConeEdgeFit integrates the believed support on a 32 × 32 grid (uniform pressure, linear about
-/// O when the centre of mass is off the centre) and fits each face at μ = ConeFriction: about a millisecond.
+/// O when the centre of mass is off the centre) and fits each face at μ = ConeFriction: 0.36 ms for the cereal box (bench BM_ControllerConstruction).
 std::vector<double> CalcTurnModelFaceC2(const models::BoxModel& model, const PushControllerParams& params);
 
 /// What the law decided at one step.
