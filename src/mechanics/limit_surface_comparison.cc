@@ -150,10 +150,7 @@ std::vector<FaceTurning> CompareTurningAtFaces(const ExactLimitSurface& exact, c
 
 std::vector<double> CalcConeEdgeFittedC2(const ExactLimitSurface& exact, const EllipsoidalLimitSurface& ellipse,
                                          const geometry::Polygon& outline_O, double mu) {
-  if (!(std::isfinite(mu) && mu > 0.0)) {
-    throw std::invalid_argument("CalcConeEdgeFittedC2: mu must be finite and > 0, got " + std::to_string(mu));
-  }
-  std::vector<double> out;
+  std::vector<double> out;  // CompareTurningAtFaces checks μ
   out.reserve(static_cast<std::size_t>(outline_O.size()));
   const double c2_ellipse = ellipse.c() * ellipse.c();
   for (const FaceTurning& f : CompareTurningAtFaces(exact, ellipse, outline_O, mu)) {
