@@ -568,6 +568,11 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"faces_touched", r.faces_touched},
             {"finger_slip_fraction", r.finger_slip_fraction},
             {"cone_limited_fraction", r.cone_limited_fraction},
+            {"turn_gain", r.turn_gain},
+            {"turn_gain_pairs", r.turn_gain_pairs},
+            // what the controller believed (the truth perturbed by --mismatch), against the truth
+            {"believed_dimensions_m", {q.believed.dimensions_m.x(), q.believed.dimensions_m.y(), q.believed.dimensions_m.z()}},
+            {"believed_mu_finger", {q.believed.mu_finger.mu_static, q.believed.mu_finger.mu_kinetic}},
             {"camera_outliers_rejected", r.camera_outliers_rejected},
             {"readings_rejected", r.readings_rejected},
             {"max_contact_force_N", r.max_contact_force_N},
@@ -693,14 +698,22 @@ oms::control::TurnModel ParseTurnModel(const std::string& name) {
   throw std::invalid_argument("--turn-model must be ellipsoid or cone-edge, got '" + name + "'");
 }
 
+// --turn-gain: learn (the law adapts its turn gain to the camera during the push) or fixed (the model's)
+bool ParseTurnGain(const std::string& name) {
+  if (name == "learn") return true;
+  if (name == "fixed") return false;
+  throw std::invalid_argument("--turn-gain must be learn or fixed, got '" + name + "'");
+}
+
 json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
                     bool arm, bool impedance, const std::string& estimator, const BeliefOptions& belief,
                     const std::string& html, int plan_exact_checks, double plan_saturation_weight,
                     const std::string& camera_calibration, const std::string& workspace = "",
-                    const std::string& turn_model = "ellipsoid") {
+                    const std::string& turn_model = "ellipsoid", const std::string& turn_gain = "learn") {
   oms::sim::ControlledPushRequest q;
   q.task.controller.turn_model = ParseTurnModel(turn_model);
+  q.task.adapt_turn_gain = ParseTurnGain(turn_gain);
   if (!workspace.empty()) std::tie(q.workspace_min_W_m, q.workspace_max_W_m) = ParseWorkspace(workspace);
   q.plan_exact_checks = plan_exact_checks;
   q.plan_saturation_weight = plan_saturation_weight;
@@ -762,6 +775,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   j["plan_exact_checks"] = q.plan_exact_checks;
   j["plan_saturation_weight"] = q.plan_saturation_weight;
   j["turn_model"] = oms::control::ToString(q.task.controller.turn_model);
+  j["turn_gain_mode"] = q.task.adapt_turn_gain ? "learn" : "fixed";
   j["estimator"] = oms::control::ToString(q.task.estimator);
   j["log"] = log_path.empty() ? json(nullptr) : json(log_path);
   j["truth_seed"] = belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr);
@@ -771,7 +785,8 @@ json ControlledPush(const std::string& object, const std::string& from, const st
 
 // a random trial of the control benchmark: start pose, and a goal 0.2–0.4 m away with a yaw within ±45° of the start
 oms::sim::ControlledPushRequest BenchTrial(const Instance& inst, oms::sim::TruthKind world, std::uint64_t seed,
-                                           int trial, double mismatch, int pokes, bool pokes_at_progress) {
+                                           int trial, double mismatch, int pokes, bool pokes_at_progress,
+                                           const oms::sim::MismatchGroups& groups = {}) {
   const BoxParams& object = inst.truth;
   oms::sim::Rng rng(seed, 0x62656e6368000000ULL + static_cast<std::uint64_t>(trial));  // "bench" stream per trial
   oms::sim::ControlledPushRequest q;
@@ -786,7 +801,7 @@ oms::sim::ControlledPushRequest BenchTrial(const Instance& inst, oms::sim::Truth
   q.goal = oms::geometry::Pose2(q.start.x() + distance * std::cos(direction),
                                 q.start.y() + distance * std::sin(direction), q.start.theta() + dyaw);
   q.true_cop_offset_m = inst.true_cop_offset_m;
-  q.believed = oms::sim::PerturbParams(inst.belief_is_truth ? object : inst.belief, mismatch, q.seed);
+  q.believed = oms::sim::PerturbParams(inst.belief_is_truth ? object : inst.belief, mismatch, q.seed, groups);
   q.believed_uncertainty = mismatch;
   // strong pokes mid-push: the object jumps 10 mm in a random direction and turns by ±10°, 3 s apart from 6 s on
   // (the push starts about 2.5 s in and lasts 10–15 s)
@@ -839,9 +854,12 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
                   int threads, bool list_trials, int pokes, bool arm, bool impedance, const std::string& estimator,
                   const BeliefOptions& belief, int plan_exact_checks, double plan_saturation_weight,
                   const std::string& camera_calibration, const std::string& poke_at,
-                  const std::string& turn_model = "ellipsoid") {
+                  const std::string& turn_model = "ellipsoid", const std::string& mismatch_params = "all",
+                  const std::string& turn_gain = "learn") {
   oms::internal::CheckedTrials(trials, "--trials");
   const oms::control::TurnModel turn = ParseTurnModel(turn_model);
+  const bool learn_turn_gain = ParseTurnGain(turn_gain);
+  const oms::sim::MismatchGroups groups = oms::sim::ParseMismatchGroups(mismatch_params);
   const Instance inst = ResolveInstance(object, belief);
   const BoxParams& p = inst.truth;
   const auto kind = world.empty() ? oms::sim::TruthKind::kExact : oms::sim::ParseTruthKind(world);
@@ -851,7 +869,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
   // one calibration for the whole benchmark, as a robot calibrates its camera once for a session
   const CameraCalibrationChoice calibration = CalibrateCameraFor(camera_calibration, kind, s);
   for (int i = 0; i < trials; ++i) {
-    reqs.push_back(BenchTrial(inst, kind, s, i, mismatch, pokes, poke_at == "progress"));
+    reqs.push_back(BenchTrial(inst, kind, s, i, mismatch, pokes, poke_at == "progress", groups));
     reqs.back().run_declined = true;  // push the declined ones anyway: is declining honest?
     reqs.back().arm = arm || impedance;
     reqs.back().arm_options.joint_impedance = impedance;
@@ -859,6 +877,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().plan_exact_checks = plan_exact_checks;
     reqs.back().plan_saturation_weight = plan_saturation_weight;
     reqs.back().task.controller.turn_model = turn;
+    reqs.back().task.adapt_turn_gain = learn_turn_gain;
     ApplyCameraCalibration(calibration, reqs.back());
   }
   const int n_threads = BenchThreads(threads, reqs.size());
@@ -898,6 +917,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"seed", s},
             {"trials", trials},
             {"mismatch", mismatch},
+            {"mismatch_params", mismatch_params},
             {"pokes", pokes},
             {"poke_at", poke_at},
             {"arm", arm || impedance},
@@ -917,6 +937,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"plan_exact_checks", plan_exact_checks},
             {"plan_saturation_weight", plan_saturation_weight},
             {"turn_model", oms::control::ToString(turn)},
+            {"turn_gain_mode", turn_gain},
             {"camera_calibration", CameraCalibrationJson(calibration)}};
   if (list_trials) j["trial_results"] = list;
   return j;
@@ -1267,6 +1288,11 @@ int main(int argc, char** argv) {
                    "with --from/--to: what the law turns the box by: ellipsoid (the model's one c, default) or "
                    "cone-edge (per face, the c that matches the exact surface's turn at the finger cone's edge)")
       ->check(CLI::IsMember({"ellipsoid", "cone-edge"}));
+  std::string push_turn_gain = "learn";
+  push->add_option("--turn-gain", push_turn_gain,
+                   "with --from/--to: learn (the law learns how fast the box really turns from the camera during the "
+                   "push, the default) or fixed (the model's turn rate throughout; docs/control.md)")
+      ->check(CLI::IsMember({"learn", "fixed"}));
   bool push_arm = false;
   push->add_flag("--arm", push_arm, "with --from/--to: push through the simulated arm (VFclik IK, force from joint torques)");
   bool push_impedance = false;
@@ -1333,6 +1359,15 @@ int main(int argc, char** argv) {
                     "control: what the law turns the box by: ellipsoid (the model's one c, default) or cone-edge (per "
                     "face, the c that matches the exact surface's turn at the finger cone's edge; docs/control.md)")
       ->check(CLI::IsMember({"ellipsoid", "cone-edge"}));
+  std::string bench_turn_gain = "learn";
+  bench->add_option("--turn-gain", bench_turn_gain,
+                    "control: learn (the law learns the box's turn gain from the camera during the push, default) or "
+                    "fixed (the model's)")
+      ->check(CLI::IsMember({"learn", "fixed"}));
+  std::string bench_mismatch_params = "all";
+  bench->add_option("--mismatch-params", bench_mismatch_params,
+                    "control: which believed parameters --mismatch perturbs, comma-separated: dimensions (or one of "
+                    "lx, ly, lz), mass, mu-table, mu-finger or all (default all; the same draws whatever is chosen)");
   bench->add_flag("--list", bench_list, "control, faults: include every trial's result");
   std::string bench_faults;
   bench->add_option("--faults", bench_faults, "faults: the fault kinds, comma-separated (default all: camera_dropout, "
@@ -1472,7 +1507,8 @@ int main(int argc, char** argv) {
                                                    bench_threads, bench_list, bench_pokes, bench_arm, bench_impedance,
                                                    bench_estimator, bench_belief, bench_exact_checks,
                                                    bench_saturation_weight, bench_camera_calibration,
-                                                   bench_poke_at, bench_turn_model)
+                                                   bench_poke_at, bench_turn_model, bench_mismatch_params,
+                                                   bench_turn_gain)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -1502,7 +1538,8 @@ int main(int argc, char** argv) {
         if (push_from.empty() || push_to.empty()) throw std::invalid_argument("push: --from and --to go together");
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
                              push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks,
-                             push_saturation_weight, push_camera_calibration, push_workspace, push_turn_model);
+                             push_saturation_weight, push_camera_calibration, push_workspace, push_turn_model,
+                             push_turn_gain);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

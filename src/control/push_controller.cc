@@ -221,7 +221,7 @@ double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
   const mechanics::MotionCone cone = ConeAt(p_OC, -bp.normal, bp.edge);
   const LateralInterval s = CalcLateralInterval(cone, h);
   const double s_sym = std::max(0.0, std::min(-s.lo, s.hi));
-  return r / k * s_sym;
+  return turn_gain_ * r / k * s_sym;
 }
 
 double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) const {
@@ -231,9 +231,24 @@ double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) 
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
   const mechanics::MotionCone cone = ConeAt(p_OC, -bp.normal, bp.edge);
   const LateralInterval s = CalcLateralInterval(cone, h);
-  const double l2 = r / (C2OfEdge(bp.edge) + r * r);
+  const double l2 = turn_gain_ * r / (C2OfEdge(bp.edge) + r * r);
   // ω = −l₂ v_l: a left turn (κ > 0) needs s < 0, a right one s > 0
   return std::max(0.0, turn > 0 ? -l2 * s.lo : l2 * s.hi);
+}
+
+double PushController::ModelTurnRate(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& v_O) const {
+  const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
+  const double r = bp.point.norm();
+  if (!(r > 1e-9)) return 0.0;
+  const Eigen::Vector2d h = -bp.point / r;
+  return -r / (C2OfEdge(bp.edge) + r * r) * v_O.dot(Perp(h));
+}
+
+void PushController::set_turn_gain(double gain) {
+  if (!(std::isfinite(gain) && gain > 0.0)) {
+    throw std::invalid_argument("the turn gain must be finite and > 0, got " + internal::Str(gain));
+  }
+  turn_gain_ = gain;
 }
 
 double PushController::MaxPushAngle() const { return params_.push_angle_share * std::atan(mu_eff_); }
@@ -395,8 +410,7 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   const double r = std::max(p_OC.norm(), 1e-6);
   const Eigen::Vector2d h_O = -p_OC / r;
   const double c2 = C2OfEdge(bp.edge);
-  const double k_r = c2 + r * r;
-  const double l2 = r / k_r;
+  const double l2 = turn_gain_ * r / (c2 + r * r);  // the learnt turn gain scales the model's l₂
 
   // the nonholonomic point P = O + (c²/r) h and its goal; the unicycle frame of the goal: x along ψ_g
   const Eigen::Vector2d p_OP = (c2 / r) * h_O;

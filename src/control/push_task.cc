@@ -166,6 +166,77 @@ const char* ToString(TaskPhase phase) {
   return "?";
 }
 
+TurnGainEstimator::TurnGainEstimator(const Params& params) : params_(params) {
+  if (!(params.prior_gain_std > 0.0 && params.yaw_noise_std_rad > 0.0 && params.memory_s > 0.0 && params.gate_rad > 0.0 && params.min_gain > 0.0 &&
+        params.min_gain <= 1.0 && params.max_gain >= 1.0 && std::isfinite(params.max_gain) &&
+        std::isfinite(params.prior_gain_std) && std::isfinite(params.yaw_noise_std_rad) && std::isfinite(params.memory_s) && std::isfinite(params.gate_rad))) {
+    throw std::invalid_argument(
+        "TurnGainEstimator: prior_gain_std, yaw_noise_std_rad, memory_s and gate_rad must be finite and > 0, 0 < min_gain <= 1 <= "
+        "max_gain finite");
+  }
+}
+
+void TurnGainEstimator::Propagate(double t_s, double omega_model_radps, bool pushing) {
+  const double dt = size_ > 0 ? std::max(0.0, t_s - t_) : 0.0;
+  t_ = t_s;
+  if (!std::isfinite(omega_model_radps)) pushing = false;
+  if (pushing && !pushing_) ++stretch_;  // a new stretch of pushing begins at this step
+  if (pushing && pushing_) integral_ += omega_model_radps * dt;
+  pushing_ = pushing;
+  history_[static_cast<std::size_t>(head_)] = Entry{t_s, integral_, pushing ? stretch_ : -1};
+  head_ = (head_ + 1) % kHistory;
+  size_ = std::min(size_ + 1, kHistory);
+}
+
+bool TurnGainEstimator::Lookup(double t, double& integral, int& stretch) const {
+  // newest first: the two entries around t
+  for (int k = 0; k + 1 < size_; ++k) {
+    const Entry& later = history_[static_cast<std::size_t>((head_ - 1 - k + 2 * kHistory) % kHistory)];
+    const Entry& earlier = history_[static_cast<std::size_t>((head_ - 2 - k + 2 * kHistory) % kHistory)];
+    if (earlier.t <= t && t <= later.t) {
+      if (earlier.stretch < 0 || earlier.stretch != later.stretch) return false;
+      const double span = later.t - earlier.t;
+      const double w = span > 0.0 ? (t - earlier.t) / span : 1.0;
+      integral = earlier.integral + w * (later.integral - earlier.integral);
+      stretch = later.stretch;
+      return true;
+    }
+    if (earlier.t < t) return false;
+  }
+  return false;
+}
+
+void TurnGainEstimator::OnCamera(double stamp_s, double yaw_rad) {
+  double integral = 0.0;
+  int stretch = -1;
+  if (!std::isfinite(stamp_s) || !std::isfinite(yaw_rad) || !Lookup(stamp_s, integral, stretch)) {
+    anchor_valid_ = false;
+    return;
+  }
+  if (anchor_valid_ && anchor_stretch_ == stretch && stamp_s > anchor_t_) {
+    const double d_pred = integral - anchor_integral_;
+    const double d_meas = geometry::WrapAngle(yaw_rad - anchor_yaw_);
+    if (std::abs(d_meas - gain_ * d_pred) > params_.gate_rad) {
+      // an outlier, or the object was moved: this frame neither counts nor anchors (the next one does)
+      ++rejected_;
+      anchor_valid_ = false;
+      return;
+    }
+    const double lambda = std::exp(-(stamp_s - anchor_t_) / params_.memory_s);
+    s_pp_ = lambda * s_pp_ + d_pred * d_pred;
+    s_mp_ = lambda * s_mp_ + d_meas * d_pred;
+    const double w0 = 2.0 * params_.yaw_noise_std_rad * params_.yaw_noise_std_rad /
+                      (params_.prior_gain_std * params_.prior_gain_std);
+    gain_ = std::clamp((w0 + s_mp_) / (w0 + s_pp_), params_.min_gain, params_.max_gain);
+    ++pairs_;
+  }
+  anchor_valid_ = true;
+  anchor_t_ = stamp_s;
+  anchor_yaw_ = yaw_rad;
+  anchor_integral_ = integral;
+  anchor_stretch_ = stretch;
+}
+
 PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG, const PushTaskParams& params)
     : model_(believed),
       X_WG_(X_WG),
@@ -174,6 +245,7 @@ PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG
       tracker_(believed, params.tracker),
       filter_(believed, params.filter),
       camera_(believed),
+      turn_gain_(params.turn_gain),
       X_WWhat_(params.camera_calibration.Inverse()) {}
 
 void UseCameraCalibration(PushTaskParams& params, const geometry::Pose2& X_hatW_W, double residual_std_m,
@@ -194,6 +266,7 @@ void UseCameraCalibration(PushTaskParams& params, const geometry::Pose2& X_hatW_
 int PushTask::faces_touched() const { return std::popcount(faces_mask_); }
 
 void PushTask::Replace(int edge, double t_s, bool disturbed) {
+  turn_gain_.Interrupt();
   // after a disturbance: how to push on this face from the new pose, if a planner was given
   if (disturbed && params_.choose_on_face) {
     if (const std::optional<FaceChoice> choice = params_.choose_on_face(estimate(), edge)) {
@@ -371,6 +444,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     tracker_.OnCamera(frame);
     filter_.OnCamera(frame);
     camera_.OnCamera(frame);
+    if (params_.adapt_turn_gain) turn_gain_.OnCamera(frame.stamp_s, frame.X_WO.theta());
   }
   if (finger) {
     tracker_.Propagate(t_s, p_WF_.head<2>(), v_WF_.head<2>(), params_.finger_radius_m,
@@ -388,6 +462,16 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     }
   }
   if (phase_ == TaskPhase::kPush) push_time_s_ += dt;
+  if (finger && params_.adapt_turn_gain && EstimatorReady()) {
+    // the turn the law's model predicts for the finger's measured motion at the estimated contact, while it pushes
+    const geometry::Pose2& X_now = estimate();
+    const bool pushing = phase_ == TaskPhase::kPush && touching_ && last_.status == PushStatus::kPushing;
+    const double omega = pushing ? controller_.ModelTurnRate(X_now.TransformToChild(p_WF_.head<2>()),
+                                                             X_now.RotateToChild(v_WF_.head<2>()))
+                                 : 0.0;
+    turn_gain_.Propagate(t_s, omega, pushing);
+    controller_.set_turn_gain(turn_gain_.gain());
+  }
   if (phase_ != TaskPhase::kDone && phase_ != TaskPhase::kRetreat && t_s >= params_.time_limit_s) {
     Finish("time_limit", t_s);
   }

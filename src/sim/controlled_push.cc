@@ -214,6 +214,8 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   for (int i = 0; i < 200 && !world.done(); ++i) step_world(Eigen::Vector3d::Zero());
   out.end_reason = task.done() ? task.end_reason() : "time_limit";
   out.face_choices = task.face_choices();
+  out.turn_gain = task.turn_gain().gain();
+  out.turn_gain_pairs = task.turn_gain().pairs();
   out.final_pose = world.truth().X_WO;
   out.final_error_m = (out.final_pose.translation() - q.goal.translation()).norm();
   out.final_error_rad = std::abs(geometry::WrapAngle(out.final_pose.theta() - q.goal.theta()));
@@ -245,18 +247,57 @@ ControlledPushResult Run(const ControlledPushRequest& q, JsonlLog* log) {
 }  // namespace
 
 models::BoxParams PerturbParams(const models::BoxParams& truth, double mismatch, std::uint64_t seed) {
+  return PerturbParams(truth, mismatch, seed, MismatchGroups{});
+}
+
+MismatchGroups ParseMismatchGroups(const std::string& list) {
+  MismatchGroups g{{false, false, false}, false, false, false};
+  std::size_t from = 0;
+  bool any = false;
+  while (from <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', from), list.size());
+    const std::string item = list.substr(from, comma - from);
+    if (item == "all") {
+      g = MismatchGroups{};
+    } else if (item == "dimensions") {
+      g.dimensions = {true, true, true};
+    } else if (item == "lx" || item == "ly" || item == "lz") {
+      g.dimensions[static_cast<std::size_t>(item[1] - 'x')] = true;
+    } else if (item == "mass") {
+      g.mass = true;
+    } else if (item == "mu-table") {
+      g.mu_table = true;
+    } else if (item == "mu-finger") {
+      g.mu_finger = true;
+    } else {
+      throw std::invalid_argument("mismatch parameters: unknown group '" + item +
+                                  "' (dimensions, lx, ly, lz, mass, mu-table, mu-finger, all)");
+    }
+    any = true;
+    from = comma + 1;
+  }
+  if (!any) throw std::invalid_argument("mismatch parameters: empty list");
+  return g;
+}
+
+models::BoxParams PerturbParams(const models::BoxParams& truth, double mismatch, std::uint64_t seed,
+                                const MismatchGroups& groups) {
   if (!(mismatch >= 0.0 && mismatch < 1.0)) {
     throw std::invalid_argument("mismatch must be in [0, 1), got " + internal::Str(mismatch));
   }
   models::BoxParams p = truth;
   Rng rng(seed, kMismatchStream);
-  const auto factor = [&] { return 1.0 + mismatch * (2.0 * rng.Uniform01() - 1.0); };
-  for (int i = 0; i < 3; ++i) p.dimensions_m[i] *= factor();
-  p.mass_kg *= factor();
-  p.mu_table.mu_static *= factor();
-  p.mu_table.mu_kinetic *= factor();
-  p.mu_finger.mu_static *= factor();
-  p.mu_finger.mu_kinetic *= factor();
+  // every factor is drawn, in the same order, whether its group is perturbed or not
+  const auto factor = [&](bool use) {
+    const double f = 1.0 + mismatch * (2.0 * rng.Uniform01() - 1.0);
+    return use ? f : 1.0;
+  };
+  for (int i = 0; i < 3; ++i) p.dimensions_m[i] *= factor(groups.dimensions[static_cast<std::size_t>(i)]);
+  p.mass_kg *= factor(groups.mass);
+  p.mu_table.mu_static *= factor(groups.mu_table);
+  p.mu_table.mu_kinetic *= factor(groups.mu_table);
+  p.mu_finger.mu_static *= factor(groups.mu_finger);
+  p.mu_finger.mu_kinetic *= factor(groups.mu_finger);
   p.mu_table.mu_kinetic = std::min(p.mu_table.mu_kinetic, p.mu_table.mu_static);
   p.mu_finger.mu_kinetic = std::min(p.mu_finger.mu_kinetic, p.mu_finger.mu_static);
   p.com_offset_m = p.com_offset_m.cwiseMin(0.49 * p.dimensions_m).cwiseMax(-0.49 * p.dimensions_m);

@@ -284,5 +284,39 @@ TEST(PushController, TheConeEdgeFitTurnsAsFastAsTheExactSurfaceAtTheConeEdge) {
   EXPECT_NEAR(plan.p_OP0.x(), fitted.face_c2()[3] / hx, 1e-9);  // edge 3: the −x face (x = −hx)
 }
 
+// The turn rate the learnt gain is measured against is the sliding model's for a sticking push (eq. 4.22), and the
+// gain scales every curvature the law believes it has.
+TEST_F(PushControllerTest, TheTurnGainScalesTheBelievedTurnAndModelTurnRateIsTheSlidingModels) {
+  const Eigen::Vector2d n_in(1.0, 0.0);
+  for (const Eigen::Vector2d& p_OC : {Eigen::Vector2d(-0.045, 0.0), Eigen::Vector2d(-0.045, 0.012)}) {
+    for (const Eigen::Vector2d& v_O : {Eigen::Vector2d(0.03, 0.004), Eigen::Vector2d(0.02, -0.006)}) {
+      const mechanics::PushResult push = model_.sliding().CalcPush(p_OC, n_in, v_O, 10.0);  // μ = 10: it sticks
+      ASSERT_EQ(push.mode, mechanics::ContactMode::kSticking);
+      EXPECT_NEAR(controller_.ModelTurnRate(p_OC, v_O), push.V_WO_O.w, 1e-12);
+    }
+  }
+  PushController fast(model_);
+  fast.set_turn_gain(1.7);
+  EXPECT_EQ(fast.turn_gain(), 1.7);
+  const Eigen::Vector2d p_OC(-0.045, 0.008);
+  EXPECT_NEAR(fast.MaxCurvature(p_OC), 1.7 * controller_.MaxCurvature(p_OC), 1e-12);
+  EXPECT_NEAR(fast.CurvatureCapacity(p_OC, +1), 1.7 * controller_.CurvatureCapacity(p_OC, +1), 1e-12);
+  EXPECT_NEAR(fast.CurvatureCapacity(p_OC, -1), 1.7 * controller_.CurvatureCapacity(p_OC, -1), 1e-12);
+  // ModelTurnRate stays the model's: it is what the gain is learnt against
+  EXPECT_EQ(fast.ModelTurnRate(p_OC, Eigen::Vector2d(0.03, 0.004)),
+            controller_.ModelTurnRate(p_OC, Eigen::Vector2d(0.03, 0.004)));
+  // a push needing a turn: the law that believes the box turns faster asks for less lateral speed
+  const Pose2 X(0.5, 0.0, 0.0), goal(0.8, 0.004, 0.0);
+  const PushCommand slow_cmd = controller_.Compute(X, FingerOnMinusX(X, 0.0), kRadius, goal);
+  const PushCommand fast_cmd = fast.Compute(X, FingerOnMinusX(X, 0.0), kRadius, goal);
+  ASSERT_EQ(slow_cmd.status, PushStatus::kPushing);
+  ASSERT_FALSE(slow_cmd.cone_limited);
+  EXPECT_LT(std::abs(fast_cmd.v_lateral_mps), std::abs(slow_cmd.v_lateral_mps));
+  EXPECT_GT(fast_cmd.v_lateral_mps * slow_cmd.v_lateral_mps, 0.0);  // the same way
+  EXPECT_THROW(fast.set_turn_gain(0.0), std::invalid_argument);
+  EXPECT_THROW(fast.set_turn_gain(std::nan("")), std::invalid_argument);
+  EXPECT_EQ(fast.turn_gain(), 1.7);
+}
+
 }  // namespace
 }  // namespace oms::control

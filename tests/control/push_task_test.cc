@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "oms/models/object_catalog.h"
+#include "oms/sim/random.h"
 
 namespace oms::control {
 namespace {
@@ -171,6 +172,82 @@ TEST(PushTask, UseCameraCalibrationSetsThePriorsAndRejectsBadInput) {
                std::invalid_argument);
   EXPECT_THROW(UseCameraCalibration(params, geometry::Pose2(), 0.0, 1e-3), std::invalid_argument);
   EXPECT_THROW(UseCameraCalibration(params, geometry::Pose2(), 4e-4, std::nan("")), std::invalid_argument);
+}
+
+// A box that turns 1.5 times as fast as the model says, seen by a camera with the simulator's noise (σ 0.3°, 15
+// fps, 50 ms latency): the estimate converges to 1.5; an outlier frame, a poke and a turn while not pushing do not
+// move it; a gain beyond the clamp is clamped.
+class TurnGainEstimatorTest : public ::testing::Test {
+ protected:
+  // runs `seconds` of 100 Hz steps from t0 with the model's rate `omega` while pushing, the true yaw turning
+  // `gain` times as fast; camera frames every 1/15 s of the yaw 50 ms before, with noise
+  double Run(TurnGainEstimator& e, double t0, double seconds, double omega, double gain, bool pushing = true) {
+    double t = t0;
+    for (int k = 0; k < static_cast<int>(std::round(seconds * 100.0)); ++k) {
+      t = t0 + 0.01 * (k + 1);
+      e.Propagate(t, omega, pushing);
+      yaw_ += gain * omega * 0.01;
+      history_[k % 16] = yaw_;
+      if (k % 7 == 6) {  // ≈ 14.3 fps, the frame 5 steps (50 ms) old
+        e.OnCamera(t - 0.05, history_[(k + 16 - 5) % 16] + rng_.Normal(0.0, kCameraStd));
+      }
+    }
+    return t;
+  }
+  static constexpr double kCameraStd = 0.3 * 0.017453292519943295;
+  double yaw_ = 0.3;
+  double history_[16] = {};
+  sim::Rng rng_{7};
+};
+
+TEST_F(TurnGainEstimatorTest, LearnsHowFastTheBoxReallyTurns) {
+  TurnGainEstimator e;
+  EXPECT_EQ(e.gain(), 1.0);
+  for (double& h : history_) h = yaw_;
+  double t = Run(e, 0.0, 4.0, 0.15, 1.5);  // 0.6 rad of model turn in 4 s
+  EXPECT_NEAR(e.gain(), 1.5, 0.08);  // the prior and the forgetting pull it 0.02–0.04 towards 1; noise ±0.03
+  EXPECT_GT(e.pairs(), 40);
+  // a poke turns the box by 10° between two frames: that pair is gated out, and the gain stays
+  yaw_ += 10.0 * 0.017453292519943295;
+  t = Run(e, t, 1.0, 0.15, 1.5);
+  EXPECT_NEAR(e.gain(), 1.5, 0.08);  // the prior and the forgetting pull it 0.02–0.04 towards 1; noise ±0.03
+  EXPECT_GE(e.rejected(), 1);
+  // the box turns 30° while the finger is off it: no pair spans it
+  const int pairs = e.pairs();
+  t = Run(e, t, 1.0, 0.0, 1.0, /*pushing=*/false);
+  yaw_ += 30.0 * 0.017453292519943295;
+  EXPECT_EQ(e.pairs(), pairs);
+  t = Run(e, t, 1.0, 0.15, 1.5);
+  EXPECT_NEAR(e.gain(), 1.5, 0.08);  // the prior and the forgetting pull it 0.02–0.04 towards 1; noise ±0.03
+  // the box now turns as the model says: forgotten within a few memory time constants
+  Run(e, t, 8.0, 0.15, 1.0);
+  EXPECT_NEAR(e.gain(), 1.0, 0.05);
+}
+
+TEST_F(TurnGainEstimatorTest, ThePriorHoldsWithoutTurnAndTheClampHoldsBeyond) {
+  TurnGainEstimator e;
+  for (double& h : history_) h = yaw_;
+  // pushing straight: nothing to learn from, the noise alone must not move the gain far from the prior 1
+  double t = Run(e, 0.0, 5.0, 0.0, 1.0);
+  EXPECT_NEAR(e.gain(), 1.0, 1e-12);
+  t = Run(e, t, 5.0, 0.002, 1.0);  // 0.01 rad of model turn: 0.6°, twice the camera's noise
+  EXPECT_NEAR(e.gain(), 1.0, 0.15);
+  TurnGainEstimator::Params p;
+  p.gate_rad = 1.0;  // a box that turns 5× as fast: learnt up to the clamp
+  TurnGainEstimator fast(p);
+  Run(fast, t, 4.0, 0.1, 5.0);
+  EXPECT_EQ(fast.gain(), p.max_gain);
+  p.min_gain = 1.2;
+  EXPECT_THROW(TurnGainEstimator{p}, std::invalid_argument);
+  p = TurnGainEstimator::Params{};
+  p.memory_s = std::nan("");
+  EXPECT_THROW(TurnGainEstimator{p}, std::invalid_argument);
+  // NaN readings are ignored, not learnt from
+  TurnGainEstimator nan_input;
+  nan_input.Propagate(0.01, std::nan(""), true);
+  nan_input.OnCamera(0.005, std::nan(""));
+  EXPECT_EQ(nan_input.gain(), 1.0);
+  EXPECT_EQ(nan_input.pairs(), 0);
 }
 
 }  // namespace

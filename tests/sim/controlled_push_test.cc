@@ -48,6 +48,31 @@ TEST(PerturbParams, EveryParameterWithinTheBoundAndSeeded) {
   EXPECT_THROW(PerturbParams(truth, std::nan(""), 1), std::invalid_argument);
 }
 
+// Perturbing only some groups takes the same draws: each chosen parameter has the value the full perturbation gives
+// it, every other one the truth's
+TEST(PerturbParams, OnlyTheChosenGroupsWithTheSameDraws) {
+  const models::BoxParams truth = *models::FindCatalogObject("cereal");
+  const models::BoxParams all = PerturbParams(truth, 0.2, 9);
+  const models::BoxParams ly = PerturbParams(truth, 0.2, 9, ParseMismatchGroups("ly"));
+  EXPECT_EQ(ly.dimensions_m.y(), all.dimensions_m.y());
+  EXPECT_NE(ly.dimensions_m.y(), truth.dimensions_m.y());
+  EXPECT_EQ(ly.dimensions_m.x(), truth.dimensions_m.x());
+  EXPECT_EQ(ly.dimensions_m.z(), truth.dimensions_m.z());
+  EXPECT_EQ(ly.mass_kg, truth.mass_kg);
+  const models::BoxParams fr = PerturbParams(truth, 0.2, 9, ParseMismatchGroups("mass,mu-finger"));
+  EXPECT_EQ(fr.dimensions_m, truth.dimensions_m);
+  EXPECT_EQ(fr.mass_kg, all.mass_kg);
+  EXPECT_EQ(fr.mu_finger.mu_static, all.mu_finger.mu_static);
+  EXPECT_EQ(fr.mu_finger.mu_kinetic, all.mu_finger.mu_kinetic);
+  EXPECT_EQ(fr.mu_table.mu_static, truth.mu_table.mu_static);
+  const models::BoxParams every = PerturbParams(truth, 0.2, 9, ParseMismatchGroups("dimensions,mass,mu-table,mu-finger"));
+  EXPECT_EQ(every.dimensions_m, all.dimensions_m);
+  EXPECT_EQ(every.mu_table.mu_kinetic, all.mu_table.mu_kinetic);
+  EXPECT_THROW(ParseMismatchGroups("size"), std::invalid_argument);
+  EXPECT_THROW(ParseMismatchGroups(""), std::invalid_argument);
+  EXPECT_THROW(ParseMismatchGroups("mass,"), std::invalid_argument);
+}
+
 // Ideal sensors, the controller's own model as the world: the law alone, from the start pose of fig. 5.8(b)
 TEST(ControlledPush, ReachesTheThesisGoalOnItsOwnModel) {
   ControlledPushRequest q = Request("ice-tea", Pose2(0.96, -0.28, 0.0), Pose2(0.7, -0.12, 0.0), TruthKind::kEllipsoid);

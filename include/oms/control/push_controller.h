@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -224,6 +225,15 @@ class PushController {
   /// The initial pushing point with this controller's margins (CalcInitialPushingPoint).
   PushingPoint InitialPushingPoint(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WG) const;
 
+  /// The object's turn rate ω [rad/s] the law's model (turn gain 1) predicts for the finger on the outline point
+  /// nearest p_OC moving with v_O (the finger's velocity, axes of O) [m/s]: ω = −l₂ v·(ẑ × h) (eq. 5.6).
+  double ModelTurnRate(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& v_O) const;
+  /// The turn gain g: the law believes the object turns g times as fast as its model says (ω = −g l₂ v_l), in its
+  /// lateral command, the curvature capacities and the plans. 1 by default; PushTask sets what TurnGainEstimator
+  /// learns during the push. @throws std::invalid_argument unless finite and > 0.
+  void set_turn_gain(double gain);
+  double turn_gain() const { return turn_gain_; }
+
  private:
   // c² of the face `edge` (params_.turn_model), and the motion cone at p_OC on it
   double C2OfEdge(int edge) const {
@@ -236,6 +246,7 @@ class PushController {
   double c2_;
   double mu_eff_;
   std::vector<double> c2_face_;  // per outline edge under kConeEdgeFit, else empty
+  double turn_gain_ = 1.0;
 };
 
 }  // namespace oms::control

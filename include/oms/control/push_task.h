@@ -84,6 +84,66 @@ class PoseTracker {
   int face_edge_ = -1;  // the face δ̂ belongs to
 };
 
+/// How fast the object really turns against the law's model, learnt from the camera during the push (adaptive
+/// control, certainty equivalence): the turn gain ĝ of PushController::set_turn_gain. The model's turn rate
+/// ω_p (PushController::ModelTurnRate, the measured finger velocity at the estimated contact) is integrated between
+/// robot steps; each camera frame's yaw increment since the previous frame of the same push stretch, Δθ_m, is
+/// regressed on the predicted increment Δθ_p over the same interval (at the frames' stamps: latency does not
+/// matter, the camera's rotation error cancels):
+///   ĝ = (w₀ + Σ λ Δθ_m Δθ_p) / (w₀ + Σ λ Δθ_p²),
+/// with a prior ĝ = 1 ± prior_gain_std (w₀ = 2 σ_yaw²/prior_gain_std², the camera's yaw noise σ_yaw), old pairs forgotten
+/// with time constant `memory_s`, increments further than `gate_rad` from ĝ Δθ_p ignored (camera outliers, pokes),
+/// clamped to [min_gain, max_gain]. Why: the box's believed size sets its c, and a ±20 % size error or the
+/// ellipsoid's shape makes the box turn up to 1.7× faster or slower than the law expects (docs/control.md,
+/// "Session 15"). Allocation-free.
+class TurnGainEstimator {
+ public:
+  struct Params {
+    /// the prior ĝ = 1 ± prior_gain_std against a frame-to-frame yaw increment's noise (√2 × the camera's yaw
+    /// noise): w₀ = 2 yaw_noise_std² / prior_gain_std²
+    double prior_gain_std = 0.5;
+    double yaw_noise_std_rad = 0.3 * 0.017453292519943295;
+    double memory_s = 2.0;         ///< forgetting time constant [s]
+    double gate_rad = 0.04;        ///< an increment this far off ĝ Δθ_p is an outlier [rad]
+    double min_gain = 0.5, max_gain = 2.5;
+  };
+  TurnGainEstimator() : TurnGainEstimator(Params{}) {}
+  explicit TurnGainEstimator(const Params& params);
+  /// At robot time t_s: the model's turn rate ω_p [rad/s] held since the last call, and whether the finger is
+  /// pushing (touching, the law commanding). A stretch not pushing ends the current pairing of frames.
+  void Propagate(double t_s, double omega_model_radps, bool pushing);
+  /// A camera frame's yaw [rad] at its stamp [s] (in the past, within the last 2.5 s of Propagate calls).
+  void OnCamera(double stamp_s, double yaw_rad);
+  /// Forgets the anchor frame (after a poke, a re-placement): the next frame starts a new pairing; ĝ is kept.
+  void Interrupt() { anchor_valid_ = false; }
+  double gain() const { return gain_; }
+  /// Predicted turn [rad] the estimate rests on, after forgetting (√Σλ Δθ_p²).
+  double information_rad() const { return std::sqrt(s_pp_); }
+  int pairs() const { return pairs_; }
+  int rejected() const { return rejected_; }
+
+ private:
+  struct Entry {
+    double t = 0.0, integral = 0.0;
+    int stretch = 0;
+  };
+  // the integral of ω_p at time t and the pushing stretch it belongs to (−1: not pushing or not in the history)
+  bool Lookup(double t, double& integral, int& stretch) const;
+  static constexpr int kHistory = 256;
+  Params params_;
+  std::array<Entry, kHistory> history_{};
+  int head_ = 0, size_ = 0;
+  double t_ = 0.0, integral_ = 0.0;
+  bool pushing_ = false;
+  int stretch_ = 0;
+  bool anchor_valid_ = false;
+  double anchor_t_ = 0.0, anchor_yaw_ = 0.0, anchor_integral_ = 0.0;
+  int anchor_stretch_ = -1;
+  double s_pp_ = 0.0, s_mp_ = 0.0;
+  double gain_ = 1.0;
+  int pairs_ = 0, rejected_ = 0;
+};
+
 /// Phases of one push, in order.
 /// kBackOff: the contact left the usable part of the face (a poke, slip towards a corner): back off along the face
 /// normal, then go to a new pre-contact point on the same face and approach again.
@@ -180,6 +240,10 @@ struct PushTaskParams {
   Eigen::Vector2d workspace_min_W_m = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
   Eigen::Vector2d workspace_max_W_m = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   double workspace_lookahead_s = 0.05;
+  /// Learn the object's turn gain from the camera during the push and let the law use it (TurnGainEstimator,
+  /// PushController::set_turn_gain). Off: the law turns by its model alone.
+  bool adapt_turn_gain = true;
+  TurnGainEstimator::Params turn_gain;
   /// The push stops (end_reason "force_limit") when the measured force, tare removed, exceeds this [N]; +inf: no
   /// limit (the simulator sets one per object: sim::ForceLimit).
   double max_force_N = std::numeric_limits<double>::infinity();
@@ -225,6 +289,8 @@ class PushTask {
     return tracker_.estimate();
   }
   const PushCommand& last_command() const { return last_; }
+  /// The turn gain learnt so far (PushTaskParams::adapt_turn_gain).
+  const TurnGainEstimator& turn_gain() const { return turn_gain_; }
   const std::optional<PushingPoint>& pushing_point() const { return point_; }
   /// The planned path of the current push (Guidance::kPlannedPath; invalid before the touch).
   const PushPlan& plan() const { return plan_; }
@@ -256,6 +322,7 @@ class PushTask {
   PoseTracker tracker_;
   prediction::PoseFilter filter_;
   prediction::CameraPredictor camera_;
+  TurnGainEstimator turn_gain_;
   geometry::Pose2 X_WWhat_;  // inverse of params_.camera_calibration: corrects every frame
   Eigen::Vector3d force_N_ = Eigen::Vector3d::Zero();  // last force reading, tare removed
   bool EstimatorReady() const {

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,22 @@ namespace oms::sim {
 /// scaled by an independent factor drawn uniformly from [1 − F, 1 + F] (seeded), kept valid (μ_k ≤ μ_s).
 /// @throws std::invalid_argument unless 0 ≤ F < 1.
 models::BoxParams PerturbParams(const models::BoxParams& truth, double mismatch, std::uint64_t seed);
+
+/// Which parameter groups PerturbParams perturbs. The draws are the same whatever is chosen (a group left out keeps
+/// the truth's value), so the cost of each group's error can be measured on the same goals.
+struct MismatchGroups {
+  std::array<bool, 3> dimensions = {true, true, true};  ///< the side lengths lx, ly, lz
+  bool mass = true;
+  bool mu_table = true;    ///< μ_s and μ_k of the table
+  bool mu_finger = true;   ///< μ_s and μ_k of the finger
+};
+/// Parses a comma-separated list of "dimensions" (all three), "lx", "ly", "lz", "mass", "mu-table", "mu-finger" or
+/// "all".
+/// @throws std::invalid_argument naming the first unknown item, or for an empty list.
+MismatchGroups ParseMismatchGroups(const std::string& list);
+/// PerturbParams perturbing only the chosen groups.
+models::BoxParams PerturbParams(const models::BoxParams& truth, double mismatch, std::uint64_t seed,
+                                const MismatchGroups& groups);
 
 /// The default workspace of the finger [m, W]: a table 1.6 m deep and 2.4 m wide in front of the robot, its near
 /// edge at the arm's base (x from 0 to 1.6 m, y from −1.2 to 1.2 m). It holds every push of the benchmarks.
@@ -132,6 +149,9 @@ struct ControlledPushResult {
   double cone_limited_fraction = 0.0;
   double push_time_s = 0.0;
   int face_choices = 0;  ///< how often the planner re-chose how to push on the face after a disturbance
+  /// the turn gain the law had learnt by the end (control::TurnGainEstimator; 1: not adapting or nothing learnt)
+  double turn_gain = 1.0;
+  int turn_gain_pairs = 0;  ///< camera frame pairs it rests on
   int camera_outliers_rejected = 0;  ///< frames the law's estimate did not apply (filter: gated, tracker: outliers)
   /// with ControlledPushRequest::arm: the arm's figures over the run (else 0)
   bool arm_used = false;
