@@ -443,7 +443,8 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
     remaining = std::max(d, plan->path.length_m() - s_path);
   }
   // the goal line is passed only on the final approach (a planned loop may cross it earlier)
-  if (x >= 0.0 && (!on_path || remaining <= plan->lead_in_m + params_.near_distance_m)) {
+  const double L = params_.near_distance_m;
+  if (x >= 0.0 && (!on_path || remaining <= plan->lead_in_m + L)) {
     out.status = PushStatus::kPassed;
     return out;
   }
@@ -479,7 +480,6 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   // φ_a = atan2(−k y, −x_A): P heads for the point of the goal line |x_A|/k before A. For small angles this is the
   // seed's φ_a = k η (tan η = y/x); for large ones it saturates below 90° instead of growing past it, so the object
   // turns away from the goal no more than it must
-  const double L = params_.near_distance_m;
   const double x_A = std::min(x + params_.approach_line_m, 0.0);
   const double d_A = std::hypot(x_A, y);
   const double k = params_.homing_gain;

@@ -87,7 +87,9 @@ struct PushControllerParams {
   double slow_down_distance_m = 0.05; ///< below this distance to the goal the speed falls linearly [m]
   double homing_gain = 2.5;           ///< k = 2/b of the auxiliary direction φ_a = k·η (2: circular arcs)
   double heading_saturation_rad = 0.15;  ///< ξ at which the heading correction uses the whole motion cone [rad]
-  double near_distance_m = 0.04;      ///< below this, blend to tracking the goal's approach line [m]
+  /// below this, blend to tracking the goal's approach line [m] (0.04 until session 15: 0.06 reaches 2 and 7 more
+  /// points of the elongated boxes' goals; docs/control.md, "Session 15")
+  double near_distance_m = 0.06;
   double approach_line_m = 0.0;       ///< the far law aims this far before the goal on its approach line [m]
   double cone_margin = 0.1;           ///< fraction of the finger friction cone kept in reserve (0…1)
   /// The cone's friction coefficient: μ_k + share (μ_s − μ_k) of the believed finger friction (0: kinetic, 1:
