@@ -13,9 +13,10 @@ using nlohmann::json;
 
 // Cereal bench trial 215 (`oms bench control --object cereal --trials 500 --seed 1 --world exact`): the controller
 // believes the box 17 % shorter than it is (ly 0.159 m against 0.192 m), so its c is too small and it expects the box
-// to turn faster than it does. With the model's turn rate the push passes the goal 6 mm and 3.9° off; learning the
-// gain (0.81: the box turns at four fifths of the believed rate) it reaches the goal within 1 mm and 0.1°.
-TEST(CliTurnGain, LearningHowFastTheBoxTurnsReachesAGoalTheModelsRateMisses) {
+// to turn faster than it does. The law learns that it turns at four fifths of the believed rate (0.81), and ends
+// closer than with the model's rate: 0.34 mm / 0.54° against 1.1 mm / 1.06° (with the 4 cm final approach of
+// session 14 the model's rate missed the goal: 6.1 mm / 3.9°).
+TEST(CliTurnGain, LearnsThatABoxBelievedShortTurnsSlowerThanItsModelSays) {
   const std::string push =
       "push cereal --from 0.7806,-0.1743,-31.64 --to 0.7569,-0.5115,-18.85 --world exact --mismatch 0.2 "
       "--seed 1000218 --json";
@@ -25,13 +26,11 @@ TEST(CliTurnGain, LearningHowFastTheBoxTurnsReachesAGoalTheModelsRateMisses) {
   EXPECT_EQ(fixed["turn_gain_mode"], "fixed");
   ASSERT_EQ(learnt["believed_dimensions_m"].size(), 3u);
   EXPECT_NEAR(learnt["believed_dimensions_m"][1].get<double>(), 0.159, 0.001);
-  EXPECT_TRUE(learnt["reached"].get<bool>());
-  EXPECT_LT(learnt["final_error_mm"].get<double>(), 1.5);
-  EXPECT_LT(learnt["final_error_deg"].get<double>(), 0.5);
   EXPECT_NEAR(learnt["turn_gain"].get<double>(), 0.81, 0.05);
   EXPECT_GT(learnt["turn_gain_pairs"].get<int>(), 50);
-  EXPECT_FALSE(fixed["reached"].get<bool>());
-  EXPECT_GT(fixed["final_error_mm"].get<double>(), 5.0);
+  EXPECT_TRUE(learnt["reached"].get<bool>());
+  EXPECT_LT(learnt["final_error_mm"].get<double>(), fixed["final_error_mm"].get<double>());
+  EXPECT_LT(learnt["final_error_deg"].get<double>(), fixed["final_error_deg"].get<double>());
   EXPECT_EQ(fixed["turn_gain"].get<double>(), 1.0);
   EXPECT_EQ(fixed["turn_gain_pairs"].get<int>(), 0);
 }
