@@ -93,8 +93,8 @@ class PoseTracker {
 ///   ĝ = (w₀ + Σ λ Δθ_m Δθ_p) / (w₀ + Σ λ Δθ_p²),
 /// with a prior ĝ = 1 ± prior_gain_std (w₀ = 2 σ_yaw²/prior_gain_std², the camera's yaw noise σ_yaw), old pairs forgotten
 /// with time constant `memory_s`, increments further than `gate_rad` from ĝ Δθ_p ignored (camera outliers, pokes),
-/// clamped to [min_gain, max_gain]. Why: the box's believed size sets its c, and a ±20 % size error or the
-/// ellipsoid's shape makes the box turn up to 1.7× faster or slower than the law expects (docs/control.md,
+/// clamped to [min_gain, max_gain]. Why: the box's believed size sets its c; with the cereal box's long side believed
+/// 18 % too long it turns 1.8–1.9 times as fast as the law expects, 17 % too short 0.75–0.8 times (docs/control.md,
 /// "Session 15"). Allocation-free.
 class TurnGainEstimator {
  public:
@@ -117,8 +117,6 @@ class TurnGainEstimator {
   /// Forgets the anchor frame (after a poke, a re-placement): the next frame starts a new pairing; ĝ is kept.
   void Interrupt() { anchor_valid_ = false; }
   double gain() const { return gain_; }
-  /// Predicted turn [rad] the estimate rests on, after forgetting (√Σλ Δθ_p²).
-  double information_rad() const { return std::sqrt(s_pp_); }
   int pairs() const { return pairs_; }
   int rejected() const { return rejected_; }
 
