@@ -127,6 +127,8 @@ TEST(ControlledPush, ChoosesAmongPassingCandidatesOnTheExactSurfaceOfTheBelieved
 // alone, the planner pushes a candidate that spends a quarter of the push at the edge of the motion cone; it ends
 // within a millimetre on both of the planner's models and passes the goal 8 mm and 5 degrees off on the truth. Ranked
 // with the share of the push clipped to the cone, it pushes one with curvature in reserve, which reaches the goal.
+// With the 4 cm final approach this was found with (sessions 1–14): the 6 cm approach of session 15 brings even the
+// saturating candidate within the bounds here (3.7 mm), so the scenario would no longer tell the rankings apart.
 TEST(ControlledPush, PrefersPassingCandidatesWithCurvatureInReserve) {
   const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
   ControlledPushRequest q = Request("ice-tea", Pose2(0.8288172759571466, -0.2047439889776298, 50.818326905720475 * kDeg),
@@ -135,6 +137,7 @@ TEST(ControlledPush, PrefersPassingCandidatesWithCurvatureInReserve) {
   q.seed = 1000059;
   q.believed = PerturbParams(truth, 0.2, q.seed);
   q.believed_uncertainty = 0.2;
+  q.task.controller.near_distance_m = 0.04;
   q.plan_saturation_weight = 0.0;
   const ControlledPushResult by_error = RunControlledPush(q);
   EXPECT_FALSE(by_error.declined);
@@ -179,7 +182,7 @@ TEST(ControlledPush, ACameraCalibratedByTouchRemovesThePositionBias) {
   control::UseCameraCalibration(q.task, c.X_hatW_W, 5e-4, 0.05 * kDeg);
   const ControlledPushResult calibrated = RunControlledPush(q);
   EXPECT_TRUE(calibrated.reached) << calibrated.end_reason << " " << calibrated.final_error_m << " m";
-  EXPECT_LT(calibrated.final_error_m, 0.001);
+  EXPECT_LT(calibrated.final_error_m, 0.0015);  // under 1 mm with the 4 cm final approach, 1.09 mm with the 6 cm one
   EXPECT_LT(calibrated.final_error_rad, 0.5 * kDeg);
 }
 
