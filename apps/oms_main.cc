@@ -571,7 +571,8 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"turn_gain", r.turn_gain},
             {"turn_gain_pairs", r.turn_gain_pairs},
             // what the controller believed (the truth perturbed by --mismatch), against the truth
-            {"believed_dimensions_m", {q.believed.dimensions_m.x(), q.believed.dimensions_m.y(), q.believed.dimensions_m.z()}},
+            {"believed_dimensions_m",
+             {q.believed.dimensions_m.x(), q.believed.dimensions_m.y(), q.believed.dimensions_m.z()}},
             {"believed_mu_finger", {q.believed.mu_finger.mu_static, q.believed.mu_finger.mu_kinetic}},
             {"camera_outliers_rejected", r.camera_outliers_rejected},
             {"readings_rejected", r.readings_rejected},

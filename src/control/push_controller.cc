@@ -217,11 +217,10 @@ double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
   // per unit forward speed, the lateral interval the cone allows; the smaller side bounds the symmetric capacity
   const Eigen::Vector2d h = -p_OC / r;
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
-  const double k = C2OfEdge(bp.edge) + r * r;
   const mechanics::MotionCone cone = ConeAt(p_OC, -bp.normal, bp.edge);
   const LateralInterval s = CalcLateralInterval(cone, h);
   const double s_sym = std::max(0.0, std::min(-s.lo, s.hi));
-  return turn_gain_ * r / k * s_sym;
+  return turn_gain_ * ModelL2(bp.edge, r) * s_sym;
 }
 
 double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) const {
@@ -231,7 +230,7 @@ double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) 
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
   const mechanics::MotionCone cone = ConeAt(p_OC, -bp.normal, bp.edge);
   const LateralInterval s = CalcLateralInterval(cone, h);
-  const double l2 = turn_gain_ * r / (C2OfEdge(bp.edge) + r * r);
+  const double l2 = turn_gain_ * ModelL2(bp.edge, r);
   // ω = −l₂ v_l: a left turn (κ > 0) needs s < 0, a right one s > 0
   return std::max(0.0, turn > 0 ? -l2 * s.lo : l2 * s.hi);
 }
@@ -241,7 +240,7 @@ double PushController::ModelTurnRate(const Eigen::Vector2d& p_OC, const Eigen::V
   const double r = bp.point.norm();
   if (!(r > 1e-9)) return 0.0;
   const Eigen::Vector2d h = -bp.point / r;
-  return -r / (C2OfEdge(bp.edge) + r * r) * v_O.dot(Perp(h));
+  return -ModelL2(bp.edge, r) * v_O.dot(Perp(h));
 }
 
 void PushController::set_turn_gain(double gain) {
@@ -410,7 +409,7 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   const double r = std::max(p_OC.norm(), 1e-6);
   const Eigen::Vector2d h_O = -p_OC / r;
   const double c2 = C2OfEdge(bp.edge);
-  const double l2 = turn_gain_ * r / (c2 + r * r);  // the learnt turn gain scales the model's l₂
+  const double l2 = turn_gain_ * ModelL2(bp.edge, r);  // the learnt turn gain scales the model's l₂
 
   // the nonholonomic point P = O + (c²/r) h and its goal; the unicycle frame of the goal: x along ψ_g
   const Eigen::Vector2d p_OP = (c2 / r) * h_O;

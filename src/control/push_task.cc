@@ -167,12 +167,13 @@ const char* ToString(TaskPhase phase) {
 }
 
 TurnGainEstimator::TurnGainEstimator(const Params& params) : params_(params) {
-  if (!(params.prior_gain_std > 0.0 && params.yaw_noise_std_rad > 0.0 && params.memory_s > 0.0 && params.gate_rad > 0.0 && params.min_gain > 0.0 &&
-        params.min_gain <= 1.0 && params.max_gain >= 1.0 && std::isfinite(params.max_gain) &&
-        std::isfinite(params.prior_gain_std) && std::isfinite(params.yaw_noise_std_rad) && std::isfinite(params.memory_s) && std::isfinite(params.gate_rad))) {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!(positive(params.prior_gain_std) && positive(params.yaw_noise_std_rad) && positive(params.memory_s) &&
+        positive(params.gate_rad) && positive(params.min_gain) && params.min_gain <= 1.0 && params.max_gain >= 1.0 &&
+        std::isfinite(params.max_gain))) {
     throw std::invalid_argument(
-        "TurnGainEstimator: prior_gain_std, yaw_noise_std_rad, memory_s and gate_rad must be finite and > 0, 0 < min_gain <= 1 <= "
-        "max_gain finite");
+        "TurnGainEstimator: prior_gain_std, yaw_noise_std_rad, memory_s and gate_rad must be finite and > 0, "
+        "0 < min_gain <= 1 <= max_gain finite");
   }
 }
 

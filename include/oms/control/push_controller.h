@@ -241,6 +241,8 @@ class PushController {
   double C2OfEdge(int edge) const {
     return c2_face_.empty() || edge < 0 ? c2_ : c2_face_[static_cast<std::size_t>(edge)];
   }
+  // the model's l₂ = r/(c² + r²) on face `edge` at distance r [m] from O (eq. 5.6), without the turn gain [1/m]
+  double ModelL2(int edge, double r) const { return r / (C2OfEdge(edge) + r * r); }
   mechanics::MotionCone ConeAt(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in, int edge) const;
 
   models::BoxModel model_;
