@@ -570,6 +570,8 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"cone_limited_fraction", r.cone_limited_fraction},
             {"turn_gain", r.turn_gain},
             {"turn_gain_pairs", r.turn_gain_pairs},
+            {"point_gain", r.point_gain},
+            {"point_gain_pairs", r.point_gain_pairs},
             // what the controller believed (the truth perturbed by --mismatch), against the truth
             {"believed_dimensions_m",
              {q.believed.dimensions_m.x(), q.believed.dimensions_m.y(), q.believed.dimensions_m.z()}},
@@ -706,15 +708,24 @@ bool ParseTurnGain(const std::string& name) {
   throw std::invalid_argument("--turn-gain must be learn or fixed, got '" + name + "'");
 }
 
+// --nonholonomic-point: learn (the law learns where the point it steers really is) or model (c²/r)
+bool ParseNonholonomicPoint(const std::string& name) {
+  if (name == "learn") return true;
+  if (name == "model") return false;
+  throw std::invalid_argument("--nonholonomic-point must be learn or model, got '" + name + "'");
+}
+
 json ControlledPush(const std::string& object, const std::string& from, const std::string& to,
                     const std::string& world, long long seed, double mismatch, bool force, const std::string& log_path,
                     bool arm, bool impedance, const std::string& estimator, const BeliefOptions& belief,
                     const std::string& html, int plan_exact_checks, double plan_saturation_weight,
                     const std::string& camera_calibration, const std::string& workspace = "",
-                    const std::string& turn_model = "ellipsoid", const std::string& turn_gain = "learn") {
+                    const std::string& turn_model = "ellipsoid", const std::string& turn_gain = "learn",
+                    const std::string& point = "learn") {
   oms::sim::ControlledPushRequest q;
   q.task.controller.turn_model = ParseTurnModel(turn_model);
   q.task.adapt_turn_gain = ParseTurnGain(turn_gain);
+  q.task.adapt_point = ParseNonholonomicPoint(point);
   if (!workspace.empty()) std::tie(q.workspace_min_W_m, q.workspace_max_W_m) = ParseWorkspace(workspace);
   q.plan_exact_checks = plan_exact_checks;
   q.plan_saturation_weight = plan_saturation_weight;
@@ -777,6 +788,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   j["plan_saturation_weight"] = q.plan_saturation_weight;
   j["turn_model"] = oms::control::ToString(q.task.controller.turn_model);
   j["turn_gain_mode"] = q.task.adapt_turn_gain ? "learn" : "fixed";
+  j["nonholonomic_point_mode"] = q.task.adapt_turn_gain && q.task.adapt_point ? "learn" : "model";
   j["estimator"] = oms::control::ToString(q.task.estimator);
   j["log"] = log_path.empty() ? json(nullptr) : json(log_path);
   j["truth_seed"] = belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr);
@@ -856,10 +868,11 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
                   const BeliefOptions& belief, int plan_exact_checks, double plan_saturation_weight,
                   const std::string& camera_calibration, const std::string& poke_at,
                   const std::string& turn_model = "ellipsoid", const std::string& mismatch_params = "all",
-                  const std::string& turn_gain = "learn") {
+                  const std::string& turn_gain = "learn", const std::string& point = "learn") {
   oms::internal::CheckedTrials(trials, "--trials");
   const oms::control::TurnModel turn = ParseTurnModel(turn_model);
   const bool learn_turn_gain = ParseTurnGain(turn_gain);
+  const bool learn_point = ParseNonholonomicPoint(point);
   const oms::sim::MismatchGroups groups = oms::sim::ParseMismatchGroups(mismatch_params);
   const Instance inst = ResolveInstance(object, belief);
   const BoxParams& p = inst.truth;
@@ -879,6 +892,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().plan_saturation_weight = plan_saturation_weight;
     reqs.back().task.controller.turn_model = turn;
     reqs.back().task.adapt_turn_gain = learn_turn_gain;
+    reqs.back().task.adapt_point = learn_point;
     ApplyCameraCalibration(calibration, reqs.back());
   }
   const int n_threads = BenchThreads(threads, reqs.size());
@@ -939,6 +953,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"plan_saturation_weight", plan_saturation_weight},
             {"turn_model", oms::control::ToString(turn)},
             {"turn_gain_mode", turn_gain},
+            {"nonholonomic_point_mode", learn_turn_gain && learn_point ? "learn" : "model"},
             {"camera_calibration", CameraCalibrationJson(calibration)}};
   if (list_trials) j["trial_results"] = list;
   return j;
@@ -1294,6 +1309,11 @@ int main(int argc, char** argv) {
                    "with --from/--to: learn (the law learns how fast the box really turns from the camera during the "
                    "push, the default) or fixed (the model's turn rate throughout; docs/control.md)")
       ->check(CLI::IsMember({"learn", "fixed"}));
+  std::string push_point = "learn";
+  push->add_option("--nonholonomic-point", push_point,
+                   "with --from/--to: learn (the law learns from the camera where the point that moves along the push "
+                   "line really is, the default; needs --turn-gain learn) or model (c²/r of the model; docs/control.md)")
+      ->check(CLI::IsMember({"learn", "model"}));
   bool push_arm = false;
   push->add_flag("--arm", push_arm, "with --from/--to: push through the simulated arm (VFclik IK, force from joint torques)");
   bool push_impedance = false;
@@ -1365,6 +1385,11 @@ int main(int argc, char** argv) {
                     "control: learn (the law learns the box's turn gain from the camera during the push, default) or "
                     "fixed (the model's)")
       ->check(CLI::IsMember({"learn", "fixed"}));
+  std::string bench_point = "learn";
+  bench->add_option("--nonholonomic-point", bench_point,
+                    "control: learn (the law learns where the point that moves along the push line really is, "
+                    "default) or model (c²/r of the model)")
+      ->check(CLI::IsMember({"learn", "model"}));
   std::string bench_mismatch_params = "all";
   bench->add_option("--mismatch-params", bench_mismatch_params,
                     "control: which believed parameters --mismatch perturbs, comma-separated: dimensions (or one of "
@@ -1509,7 +1534,7 @@ int main(int argc, char** argv) {
                                                    bench_estimator, bench_belief, bench_exact_checks,
                                                    bench_saturation_weight, bench_camera_calibration,
                                                    bench_poke_at, bench_turn_model, bench_mismatch_params,
-                                                   bench_turn_gain)
+                                                   bench_turn_gain, bench_point)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -1540,7 +1565,7 @@ int main(int argc, char** argv) {
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
                              push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks,
                              push_saturation_weight, push_camera_calibration, push_workspace, push_turn_model,
-                             push_turn_gain);
+                             push_turn_gain, push_point);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

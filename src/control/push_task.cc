@@ -170,26 +170,34 @@ TurnGainEstimator::TurnGainEstimator(const Params& params) : params_(params) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!(positive(params.prior_gain_std) && positive(params.yaw_noise_std_rad) && positive(params.memory_s) &&
         positive(params.gate_rad) && positive(params.min_gain) && params.min_gain <= 1.0 && params.max_gain >= 1.0 &&
-        std::isfinite(params.max_gain))) {
+        std::isfinite(params.max_gain) && positive(params.prior_point_std) && positive(params.lateral_noise_std_m) &&
+        positive(params.point_memory_s) && positive(params.point_lag_s) && positive(params.point_gate_m) &&
+        positive(params.min_point_gain) && params.min_point_gain <= 1.0 && params.max_point_gain >= 1.0 &&
+        std::isfinite(params.max_point_gain))) {
     throw std::invalid_argument(
-        "TurnGainEstimator: prior_gain_std, yaw_noise_std_rad, memory_s and gate_rad must be finite and > 0, "
-        "0 < min_gain <= 1 <= max_gain finite");
+        "TurnGainEstimator: prior_gain_std, yaw_noise_std_rad, memory_s, gate_rad, prior_point_std, "
+        "lateral_noise_std_m, point_memory_s, point_lag_s and point_gate_m must be finite and > 0, "
+        "0 < min_gain <= 1 <= max_gain and 0 < min_point_gain <= 1 <= max_point_gain finite");
   }
 }
 
-void TurnGainEstimator::Propagate(double t_s, double omega_model_radps, bool pushing) {
+void TurnGainEstimator::Propagate(double t_s, double omega_model_radps, bool pushing, double point_distance_m,
+                                  double h_angle_rad) {
   const double dt = size_ > 0 ? std::max(0.0, t_s - t_) : 0.0;
   t_ = t_s;
-  if (!std::isfinite(omega_model_radps)) pushing = false;
+  if (!std::isfinite(omega_model_radps) || !std::isfinite(point_distance_m) || !std::isfinite(h_angle_rad)) {
+    pushing = false;
+  }
   if (pushing && !pushing_) ++stretch_;  // a new stretch of pushing begins at this step
   if (pushing && pushing_) integral_ += omega_model_radps * dt;
   pushing_ = pushing;
-  history_[static_cast<std::size_t>(head_)] = Entry{t_s, integral_, pushing ? stretch_ : -1};
+  history_[static_cast<std::size_t>(head_)] =
+      Entry{t_s, integral_, pushing ? stretch_ : -1, point_distance_m, h_angle_rad};
   head_ = (head_ + 1) % kHistory;
   size_ = std::min(size_ + 1, kHistory);
 }
 
-bool TurnGainEstimator::Lookup(double t, double& integral, int& stretch) const {
+bool TurnGainEstimator::Lookup(double t, double& integral, int& stretch, const Entry** entry) const {
   // newest first: the two entries around t
   for (int k = 0; k + 1 < size_; ++k) {
     const Entry& later = history_[static_cast<std::size_t>((head_ - 1 - k + 2 * kHistory) % kHistory)];
@@ -200,6 +208,7 @@ bool TurnGainEstimator::Lookup(double t, double& integral, int& stretch) const {
       const double w = span > 0.0 ? (t - earlier.t) / span : 1.0;
       integral = earlier.integral + w * (later.integral - earlier.integral);
       stretch = later.stretch;
+      if (entry != nullptr) *entry = &later;
       return true;
     }
     if (earlier.t < t) return false;
@@ -236,6 +245,69 @@ void TurnGainEstimator::OnCamera(double stamp_s, double yaw_rad) {
   anchor_yaw_ = yaw_rad;
   anchor_integral_ = integral;
   anchor_stretch_ = stretch;
+}
+
+void TurnGainEstimator::OnCamera(double stamp_s, const geometry::Pose2& X_WO) {
+  OnCamera(stamp_s, X_WO.theta());
+  double integral = 0.0;
+  int stretch = -1;
+  const Entry* entry = nullptr;
+  if (!std::isfinite(stamp_s) || !X_WO.vector().allFinite() || !Lookup(stamp_s, integral, stretch, &entry) ||
+      !(stamp_s > point_t_)) {
+    return;
+  }
+  // the running lateral travel of O across the push direction at the mean yaw of each frame interval (Y), the
+  // model's for the measured turn (X) and for the model's own turn (Z, free of the camera's noise: the instrument),
+  // continued along a stretch
+  const bool same_stretch = point_frames_ > 0 && stretch == point_stretch_;
+  PointFrame f{stamp_s, 0.0, 0.0, 0.0, stretch};
+  if (same_stretch) {
+    const PointFrame& last = point_ring_[static_cast<std::size_t>((point_head_ - 1 + kPointFrames) % kPointFrames)];
+    const double dtheta = geometry::WrapAngle(X_WO.theta() - point_yaw_);
+    const double psi = point_yaw_ + 0.5 * dtheta + entry->h_angle;
+    const Eigen::Vector2d h_perp_W(-std::sin(psi), std::cos(psi));
+    f.y = last.y + (X_WO.translation() - point_p_).dot(h_perp_W);
+    f.x = last.x - entry->point_distance * dtheta;
+    f.z = last.z - entry->point_distance * (integral - point_integral_);
+  } else {
+    point_frames_ = 0;
+  }
+  point_ring_[static_cast<std::size_t>(point_head_)] = f;
+  point_head_ = (point_head_ + 1) % kPointFrames;
+  point_frames_ = std::min(point_frames_ + 1, kPointFrames);
+  point_stretch_ = stretch;
+  point_t_ = stamp_s;
+  point_yaw_ = X_WO.theta();
+  point_p_ = X_WO.translation();
+  point_integral_ = integral;
+  // pair with the newest frame at least point_lag_s older of the same stretch: ΔY = q ΔX over the lag, by
+  // instrumental variables (X carries the camera's yaw noise, which would shrink a least-squares q towards 0 when
+  // the object turns little), with the prior q = 1 ± prior_point_std: q̂ = (Σ λ ΔZ ΔY + w₀)/(Σ λ ΔZ ΔX + w₀)
+  const PointFrame* old = nullptr;
+  for (int k = 1; k < point_frames_; ++k) {
+    const int i = (point_head_ - 1 - k + 2 * kPointFrames) % kPointFrames;
+    const PointFrame& g = point_ring_[static_cast<std::size_t>(i)];
+    if (stamp_s - g.t >= params_.point_lag_s) {
+      old = &g;
+      break;
+    }
+  }
+  if (old == nullptr) return;
+  const double dy = f.y - old->y, dx = f.x - old->x, dz = f.z - old->z;
+  if (std::abs(dy - point_gain_ * dx) > params_.point_gate_m) {
+    ++point_restarts_;  // a poke, an outlier, a slipping finger within the lag: this pair does not count
+    return;
+  }
+  const double w0 = params_.lateral_noise_std_m * params_.lateral_noise_std_m /
+                    (params_.prior_point_std * params_.prior_point_std);
+  const double lambda = std::exp(-(stamp_s - point_pair_t_) / params_.point_memory_s);
+  point_pair_t_ = stamp_s;
+  szx_ = lambda * szx_ + dz * dx;
+  szy_ = lambda * szy_ + dz * dy;
+  point_gain_ = szx_ + w0 > 0.1 * w0
+                    ? std::clamp((szy_ + w0) / (szx_ + w0), params_.min_point_gain, params_.max_point_gain)
+                    : point_gain_;
+  ++point_pairs_;
 }
 
 PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG, const PushTaskParams& params)
@@ -445,7 +517,11 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     tracker_.OnCamera(frame);
     filter_.OnCamera(frame);
     camera_.OnCamera(frame);
-    if (params_.adapt_turn_gain) turn_gain_.OnCamera(frame.stamp_s, frame.X_WO.theta());
+    if (params_.adapt_turn_gain && params_.adapt_point) {
+      turn_gain_.OnCamera(frame.stamp_s, frame.X_WO);
+    } else if (params_.adapt_turn_gain) {
+      turn_gain_.OnCamera(frame.stamp_s, frame.X_WO.theta());
+    }
   }
   if (finger) {
     tracker_.Propagate(t_s, p_WF_.head<2>(), v_WF_.head<2>(), params_.finger_radius_m,
@@ -467,11 +543,13 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     // the turn the law's model predicts for the finger's measured motion at the estimated contact, while it pushes
     const geometry::Pose2& X_now = estimate();
     const bool pushing = phase_ == TaskPhase::kPush && touching_ && last_.status == PushStatus::kPushing;
-    const double omega = pushing ? controller_.ModelTurnRate(X_now.TransformToChild(p_WF_.head<2>()),
-                                                             X_now.RotateToChild(v_WF_.head<2>()))
-                                 : 0.0;
-    turn_gain_.Propagate(t_s, omega, pushing);
+    const Eigen::Vector2d p_OF = X_now.TransformToChild(p_WF_.head<2>());
+    const double omega = pushing ? controller_.ModelTurnRate(p_OF, X_now.RotateToChild(v_WF_.head<2>())) : 0.0;
+    double h_angle = 0.0;
+    const double point_distance = pushing ? controller_.ModelPointDistance(p_OF, &h_angle) : 0.0;
+    turn_gain_.Propagate(t_s, omega, pushing, point_distance, h_angle);
     controller_.set_turn_gain(turn_gain_.gain());
+    if (params_.adapt_point) controller_.set_point_gain(turn_gain_.point_gain());
   }
   if (phase_ != TaskPhase::kDone && phase_ != TaskPhase::kRetreat && t_s >= params_.time_limit_s) {
     Finish("time_limit", t_s);

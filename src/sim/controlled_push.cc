@@ -216,6 +216,8 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   out.face_choices = task.face_choices();
   out.turn_gain = task.turn_gain().gain();
   out.turn_gain_pairs = task.turn_gain().pairs();
+  out.point_gain = task.turn_gain().point_gain();
+  out.point_gain_pairs = task.turn_gain().point_pairs();
   out.final_pose = world.truth().X_WO;
   out.final_error_m = (out.final_pose.translation() - q.goal.translation()).norm();
   out.final_error_rad = std::abs(geometry::WrapAngle(out.final_pose.theta() - q.goal.theta()));

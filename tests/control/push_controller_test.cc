@@ -318,5 +318,47 @@ TEST_F(PushControllerTest, TheTurnGainScalesTheBelievedTurnAndModelTurnRateIsThe
   EXPECT_EQ(fast.turn_gain(), 1.7);
 }
 
+TEST_F(PushControllerTest, ThePointGainMovesTheSteeredPointAlongThePushLine) {
+  // ModelPointDistance is the model's c²/r: the point that far ahead of O along h moves along h only (CalcPush)
+  const Eigen::Vector2d n_in(1.0, 0.0);
+  for (const Eigen::Vector2d& p_OC : {Eigen::Vector2d(-0.045, 0.0), Eigen::Vector2d(-0.045, 0.012)}) {
+    double h_angle = 0.0;
+    const double d = controller_.ModelPointDistance(p_OC, &h_angle);
+    const Eigen::Vector2d h = -p_OC.normalized();
+    EXPECT_NEAR(h_angle, std::atan2(h.y(), h.x()), 1e-12);
+    const double c = model_.sliding().c();
+    EXPECT_NEAR(d, c * c / p_OC.norm(), 1e-12);
+    const mechanics::PushResult push = model_.sliding().CalcPush(p_OC, n_in, Eigen::Vector2d(0.03, 0.005), 10.0);
+    ASSERT_EQ(push.mode, mechanics::ContactMode::kSticking);
+    ASSERT_GT(std::abs(push.V_WO_O.w), 1e-3);
+    const Eigen::Vector2d v_P = push.V_WO_O.v + push.V_WO_O.w * Eigen::Vector2d(-d * h.y(), d * h.x());
+    EXPECT_NEAR(v_P.dot(Eigen::Vector2d(-h.y(), h.x())), 0.0, 1e-12);
+  }
+  // the law steers the point q c²/r ahead: its offset from its goal (a goal turned by 0.2 rad) says where it is
+  const Pose2 X(0.5, 0.0, 0.0), goal(0.8, 0.004, 0.2);
+  for (double q : {1.0, 0.5, 1.6}) {
+    PushController law(model_);
+    law.set_point_gain(q);
+    EXPECT_EQ(law.point_gain(), q);
+    const PushCommand cmd = law.Compute(X, FingerOnMinusX(X, 0.0), kRadius, goal);
+    ASSERT_EQ(cmd.status, PushStatus::kPushing);
+    const Eigen::Vector2d p_OC = cmd.p_OC;
+    const double r = p_OC.norm();
+    const Eigen::Vector2d p_OP = q * law.ModelPointDistance(p_OC) * (-p_OC / r);
+    const Eigen::Vector2d dP = X * p_OP - goal * p_OP;
+    const double psi_g = goal.theta() + std::atan2(-p_OC.y(), -p_OC.x());
+    EXPECT_NEAR(cmd.x_m, std::cos(psi_g) * dP.x() + std::sin(psi_g) * dP.y(), 1e-12);
+    EXPECT_NEAR(cmd.y_m, -std::sin(psi_g) * dP.x() + std::cos(psi_g) * dP.y(), 1e-12);
+    // the plan starts from that point too
+    const PushPlan plan = law.PlanPath(X, p_OC, goal, kRadius);
+    ASSERT_TRUE(plan.valid);
+    EXPECT_NEAR((plan.path.At(0.0).p - X * p_OP).norm(), 0.0, 1e-9);
+  }
+  PushController law(model_);
+  EXPECT_THROW(law.set_point_gain(-1.0), std::invalid_argument);
+  EXPECT_THROW(law.set_point_gain(std::nan("")), std::invalid_argument);
+  EXPECT_EQ(law.point_gain(), 1.0);
+}
+
 }  // namespace
 }  // namespace oms::control

@@ -250,5 +250,77 @@ TEST_F(TurnGainEstimatorTest, ThePriorHoldsWithoutTurnAndTheClampHoldsBeyond) {
   EXPECT_EQ(nan_input.pairs(), 0);
 }
 
+// The nonholonomic point: a box pushed along h (∠h = 0.4 rad in O) whose point that moves along h only lies
+// q_true × d_model ahead of O; camera frames of its pose every 1/15 s, 50 ms late, σ 0.5 mm and 0.3°.
+class PointGainEstimatorTest : public ::testing::Test {
+ protected:
+  double Run(TurnGainEstimator& e, double t0, double seconds, double omega_model, double gain, double q_true) {
+    double t = t0;
+    for (int k = 0; k < static_cast<int>(std::round(seconds * 100.0)); ++k) {
+      t = t0 + 0.01 * (k + 1);
+      e.Propagate(t, omega_model, true, kDistance, kHAngle);
+      const double omega = gain * omega_model;
+      const double psi = X_.theta() + kHAngle;
+      const Eigen::Vector2d h(std::cos(psi), std::sin(psi)), h_perp(-std::sin(psi), std::cos(psi));
+      // O moves forward along h and sideways by −d ω (eq. 5.6: the point d ahead moves along h only)
+      const Eigen::Vector2d v_O = kSpeed * h - q_true * kDistance * omega * h_perp;
+      X_ = geometry::Pose2(X_.x() + 0.01 * v_O.x(), X_.y() + 0.01 * v_O.y(), X_.theta() + 0.01 * omega);
+      history_[k % 16] = X_;
+      if (k % 7 == 6) {
+        const geometry::Pose2& old = history_[(k + 16 - 5) % 16];
+        e.OnCamera(t - 0.05, geometry::Pose2(old.x() + rng_.Normal(0.0, 0.0005), old.y() + rng_.Normal(0.0, 0.0005),
+                                             old.theta() + rng_.Normal(0.0, 0.3 * 0.017453292519943295)));
+      }
+    }
+    return t;
+  }
+  void Start() {
+    for (geometry::Pose2& h : history_) h = X_;
+  }
+  static constexpr double kDistance = 0.1, kHAngle = 0.4, kSpeed = 0.03;
+  geometry::Pose2 X_{0.7, -0.2, 0.3};
+  geometry::Pose2 history_[16];
+  sim::Rng rng_{11};
+};
+
+TEST_F(PointGainEstimatorTest, LearnsWhereThePointThatMovesAlongThePushLineIs) {
+  TurnGainEstimator e;
+  Start();
+  EXPECT_EQ(e.point_gain(), 1.0);
+  // straight pushing teaches nothing: the prior holds exactly
+  double t = Run(e, 0.0, 2.0, 0.0, 1.0, 0.5);
+  EXPECT_EQ(e.point_gain(), 1.0);
+  // turning: the point lies at 0.5 of the model's distance, and the box turns 1.4 times as fast as the model says
+  t = Run(e, t, 4.0, 0.12, 1.4, 0.5);
+  EXPECT_NEAR(e.point_gain(), 0.5, 0.05);
+  EXPECT_NEAR(e.gain(), 1.4, 0.1);
+  EXPECT_GT(e.point_pairs(), 40);
+  // a poke shifts the box 10 mm sideways between two frames: the pairs across it are gated out, q̂ stays
+  const int rejected = e.point_restarts();
+  X_ = geometry::Pose2(X_.x() - 0.01 * std::sin(X_.theta()), X_.y() + 0.01 * std::cos(X_.theta()), X_.theta());
+  t = Run(e, t, 1.5, 0.12, 1.4, 0.5);
+  EXPECT_GT(e.point_restarts(), rejected);
+  EXPECT_NEAR(e.point_gain(), 0.5, 0.05);
+  // now the model's point is right (and turning the other way): forgotten within a few memory time constants
+  t = Run(e, t, 16.0, -0.1, 1.0, 1.0);
+  EXPECT_NEAR(e.point_gain(), 1.0, 0.05);
+  // beyond the clamp: the point 3 times as far ahead is learnt up to max_point_gain
+  TurnGainEstimator::Params p;
+  p.point_gate_m = 1.0;
+  TurnGainEstimator far(p);
+  Start();
+  Run(far, t, 6.0, 0.12, 1.0, 3.0);
+  EXPECT_EQ(far.point_gain(), p.max_point_gain);
+  // bad parameters are refused; NaN poses are ignored
+  p.point_lag_s = -1.0;
+  EXPECT_THROW(TurnGainEstimator{p}, std::invalid_argument);
+  TurnGainEstimator nan_input;
+  nan_input.Propagate(0.01, 0.1, true, 0.1, 0.0);
+  nan_input.Propagate(0.02, 0.1, true, std::nan(""), 0.0);
+  nan_input.OnCamera(0.015, geometry::Pose2(std::nan(""), 0.0, 0.0));
+  EXPECT_EQ(nan_input.point_gain(), 1.0);
+  EXPECT_EQ(nan_input.point_pairs(), 0);
+}
+
 }  // namespace
 }  // namespace oms::control

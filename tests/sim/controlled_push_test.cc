@@ -102,12 +102,14 @@ TEST(ControlledPush, ReachesTheThesisGoalInTheExactWorldWithNoise) {
 // last 6 cm at the edge of the cone; on the exact limit surface that turn lags (7 % less turn at the cone's edge)
 // and the box passes the goal 15 mm and 10 degrees off. Re-running the best passing candidates on the exact surface
 // of the believed object chooses one that reaches the goal (bench trial 0 of `oms bench control --object cereal
-// --mismatch 0`).
+// --mismatch 0`). With the point the law steers fixed at the model's c²/r, as it was found (sessions 8–15): the law
+// that learns where the box really turns about (session 16) reaches this goal with the own model's choice too (2.4 mm).
 TEST(ControlledPush, ChoosesAmongPassingCandidatesOnTheExactSurfaceOfTheBelievedObject) {
   ControlledPushRequest q = Request("cereal", Pose2(0.6567743493394909, -0.19899642467107173, -45.35236752529966 * kDeg),
                                     Pose2(0.918095658554179, -0.22499789413668103, -37.91974741608639 * kDeg),
                                     TruthKind::kExact);
   q.seed = 1000003;
+  q.task.adapt_point = false;
   q.plan_exact_checks = 0;
   const ControlledPushResult own = RunControlledPush(q);
   EXPECT_FALSE(own.declined);

@@ -235,6 +235,14 @@ class PushController {
   /// learns during the push. @throws std::invalid_argument unless finite and > 0.
   void set_turn_gain(double gain);
   double turn_gain() const { return turn_gain_; }
+  /// The model's nonholonomic point for the finger on the outline point nearest p_OC: its distance c²/r ahead of O
+  /// along h [m] (turn and point gain 1), and ∠h in O [rad] in `h_angle_rad` if given; 0 for a contact at O.
+  double ModelPointDistance(const Eigen::Vector2d& p_OC, double* h_angle_rad = nullptr) const;
+  /// The point gain q: the law believes the point that moves along h only lies q c²/r ahead of O (the point it
+  /// steers, in its command and its plans). 1 by default; PushTask sets what TurnGainEstimator learns during the
+  /// push. @throws std::invalid_argument unless finite and > 0.
+  void set_point_gain(double gain);
+  double point_gain() const { return point_gain_; }
 
  private:
   // c² of the face `edge` (params_.turn_model), and the motion cone at p_OC on it
@@ -251,6 +259,7 @@ class PushController {
   double mu_eff_;
   std::vector<double> c2_face_;  // per outline edge under kConeEdgeFit, else empty
   double turn_gain_ = 1.0;
+  double point_gain_ = 1.0;
 };
 
 }  // namespace oms::control

@@ -106,27 +106,60 @@ class TurnGainEstimator {
     double memory_s = 2.0;         ///< forgetting time constant [s]
     double gate_rad = 0.04;        ///< an increment this far off ĝ Δθ_p is an outlier [rad]
     double min_gain = 0.5, max_gain = 2.5;
+    /// The nonholonomic point (OnCamera with a pose): the prior q̂ = 1 ± prior_point_std against the noise of a
+    /// pair's lateral travel, lateral_noise_std_m (w₀ = lateral_noise_std² / prior_point_std² [m²]; 2 mm: the
+    /// camera's 0.5 mm per axis, √2 for the pair, and the pairs overlap, each frame being in about 9 of them)
+    double prior_point_std = 0.3;
+    double lateral_noise_std_m = 0.002;
+    double point_memory_s = 4.0;     ///< forgetting time constant of the point's regression [s]
+    double point_lag_s = 0.6;        ///< each camera frame is paired with the newest one at least this much older [s]
+    double point_gate_m = 0.004;     ///< a pair's lateral travel this far off q̂ X is not used (a poke) [m]
+    double min_point_gain = 0.4, max_point_gain = 2.0;
   };
   TurnGainEstimator() : TurnGainEstimator(Params{}) {}
   explicit TurnGainEstimator(const Params& params);
   /// At robot time t_s: the model's turn rate ω_p [rad/s] held since the last call, and whether the finger is
   /// pushing (touching, the law commanding). A stretch not pushing ends the current pairing of frames.
-  void Propagate(double t_s, double omega_model_radps, bool pushing);
+  /// `point_distance_m` and `h_angle_rad`: the model's distance c²/r of the nonholonomic point ahead of O along
+  /// the push direction h, and ∠h in O, at the estimated contact (PushController::ModelPointDistance) — what the
+  /// point's regression (OnCamera with a pose) needs. Non-finite values: not pushing.
+  void Propagate(double t_s, double omega_model_radps, bool pushing, double point_distance_m = 0.0,
+                 double h_angle_rad = 0.0);
   /// A camera frame's yaw [rad] at its stamp [s] (in the past, within the last 2.5 s of Propagate calls).
   void OnCamera(double stamp_s, double yaw_rad);
-  /// Forgets the anchor frame (after a poke, a re-placement): the next frame starts a new pairing; ĝ is kept.
-  void Interrupt() { anchor_valid_ = false; }
+  /// A camera frame's pose at its stamp: the yaw as above, and the nonholonomic point. The point P = O + d h moves
+  /// along h only (eq. 5.6): O moves sideways by −d per radian the object turns. Along a push stretch the lateral
+  /// travel of O, Y = Σ ΔO · h⊥ (between frames, h at their mean yaw), and the model's for the measured turn,
+  /// X = −Σ d_model Δθ, are accumulated; each frame is paired with the newest one at least point_lag_s older and
+  /// ΔY = q ΔX is fitted by instrumental variables (the instrument Z = −Σ d_model Δθ_p, the model's own turn, free
+  /// of the camera's yaw noise, which would shrink a least-squares q towards 0 when the object turns little):
+  ///   q̂ = (w₀ + Σ λ ΔZ ΔY)/(w₀ + Σ λ ΔZ ΔX), clamped to [min_point_gain, max_point_gain].
+  /// q̂ is where the object really turns about against the model's c²/r (PushController::set_point_gain): in the
+  /// exact (Coulomb) world the cereal box's long faces give q̂ 0.4 and below (docs/control.md, "Session 16").
+  void OnCamera(double stamp_s, const geometry::Pose2& X_WO);
+  /// Forgets the anchor frames (after a poke, a re-placement): the next frames start new pairings; ĝ and q̂ are kept.
+  void Interrupt() {
+    anchor_valid_ = false;
+    point_frames_ = 0;
+  }
   double gain() const { return gain_; }
   int pairs() const { return pairs_; }
   int rejected() const { return rejected_; }
+  /// q̂: the nonholonomic point's distance from O against the model's (1 until a pose frame teaches otherwise).
+  double point_gain() const { return point_gain_; }
+  int point_pairs() const { return point_pairs_; }
+  /// pairs gated out (their lateral travel point_gate_m off q̂ X)
+  int point_restarts() const { return point_restarts_; }
 
  private:
   struct Entry {
     double t = 0.0, integral = 0.0;
     int stretch = 0;
+    double point_distance = 0.0, h_angle = 0.0;
   };
-  // the integral of ω_p at time t and the pushing stretch it belongs to (−1: not pushing or not in the history)
-  bool Lookup(double t, double& integral, int& stretch) const;
+  // the integral of ω_p at time t and the pushing stretch it belongs to (−1: not pushing or not in the history);
+  // `entry` (if given) the later of the two entries around t
+  bool Lookup(double t, double& integral, int& stretch, const Entry** entry = nullptr) const;
   static constexpr int kHistory = 256;
   Params params_;
   std::array<Entry, kHistory> history_{};
@@ -140,6 +173,20 @@ class TurnGainEstimator {
   double s_pp_ = 0.0, s_mp_ = 0.0;
   double gain_ = 1.0;
   int pairs_ = 0, rejected_ = 0;
+  // the point's regression: the recent frames with their running Y, X, Z along the stretch
+  struct PointFrame {
+    double t = 0.0, y = 0.0, x = 0.0, z = 0.0;
+    int stretch = -1;
+  };
+  static constexpr int kPointFrames = 32;
+  std::array<PointFrame, kPointFrames> point_ring_{};
+  int point_head_ = 0, point_frames_ = 0, point_stretch_ = -1;
+  double point_t_ = -std::numeric_limits<double>::infinity(), point_yaw_ = 0.0, point_integral_ = 0.0;
+  double point_pair_t_ = 0.0;
+  Eigen::Vector2d point_p_ = Eigen::Vector2d::Zero();
+  double szx_ = 0.0, szy_ = 0.0;
+  double point_gain_ = 1.0;
+  int point_pairs_ = 0, point_restarts_ = 0;
 };
 
 /// Phases of one push, in order.
@@ -241,6 +288,9 @@ struct PushTaskParams {
   /// Learn the object's turn gain from the camera during the push and let the law use it (TurnGainEstimator,
   /// PushController::set_turn_gain). Off: the law turns by its model alone.
   bool adapt_turn_gain = true;
+  /// Learn where the object's nonholonomic point really is (TurnGainEstimator::point_gain,
+  /// PushController::set_point_gain) and let the law steer that point. Needs adapt_turn_gain.
+  bool adapt_point = true;
   TurnGainEstimator::Params turn_gain;
   /// The push stops (end_reason "force_limit") when the measured force, tare removed, exceeds this [N]; +inf: no
   /// limit (the simulator sets one per object: sim::ForceLimit).

@@ -152,6 +152,10 @@ struct ControlledPushResult {
   /// the turn gain the law had learnt by the end (control::TurnGainEstimator; 1: not adapting or nothing learnt)
   double turn_gain = 1.0;
   int turn_gain_pairs = 0;  ///< camera frame pairs it rests on
+  /// the nonholonomic point's distance against the model's the law had learnt by the end
+  /// (control::TurnGainEstimator::point_gain; 1: not adapting or nothing learnt), and the frames it rests on
+  double point_gain = 1.0;
+  int point_gain_pairs = 0;
   int camera_outliers_rejected = 0;  ///< frames the law's estimate did not apply (filter: gated, tracker: outliers)
   /// with ControlledPushRequest::arm: the arm's figures over the run (else 0)
   bool arm_used = false;
