@@ -450,6 +450,7 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
     ControlledPushResult result;
   };
   std::vector<Passing> passing;  // the candidates whose own-model runs succeed
+  std::vector<Passing> failing;  // … and the others, for a rescue on the exact surface
   for (const control::PushTaskParams& t : Candidates(nominal, only_edge)) {
     ControlledPushRequest c = nominal;
     c.task = t;
@@ -467,6 +468,8 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
     }
     if (score < 1.0) {
       passing.push_back({score + w_sat * r.cone_limited_fraction, static_cast<int>(passing.size()), t, r});
+    } else if (nominal.plan_exact_rescues > 0 && score < 100.0) {
+      failing.push_back({score, static_cast<int>(failing.size()), t, r});
     }
     if (score < best_score) {
       best_score = score;
@@ -479,6 +482,31 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
   // "Session 8"). The own-model runs often end within a millimetre for several candidates; some of them use the
   // whole cone in a last big turn, which the real surface (7 % less turn at the cone's edge on the cereal box's
   // short face, 3.6× more at its long face's centre) does not give.
+  if (passing.empty() && !failing.empty()) {
+    // none passes on the own model: the exact surface of the believed object may turn the box as the push needs
+    // (near a translation it turns the elongated boxes several times as fast as the ellipsoid says)
+    std::sort(failing.begin(), failing.end(), [](const Passing& a, const Passing& b) {
+      return a.rank < b.rank || (a.rank == b.rank && a.order < b.order);
+    });
+    double best_exact = 1.0;
+    const int n = std::min(nominal.plan_exact_rescues, static_cast<int>(failing.size()));
+    for (int i = 0; i < n; ++i) {
+      ControlledPushRequest c = nominal;
+      c.task = failing[i].task;
+      c.world = TruthKind::kExact;
+      c.true_cop_offset_m.setZero();
+      c.sensor_noise = false;
+      const ControlledPushResult rx = Run(c, nullptr);
+      ++tried;
+      const double score = Score(nominal, rx) + w_sat * rx.cone_limited_fraction;
+      if (score < best_exact && rx.reached) {
+        best_exact = score;
+        chosen = failing[i].task;
+        best = rx;
+      }
+    }
+    return chosen;
+  }
   if (nominal.plan_exact_checks > 0 && passing.size() > 1) {
     // std::sort with the list order as tie-break, not std::stable_sort: GCC 12's temporary buffer for it frees with
     // the wrong deallocator under AddressSanitizer (alloc-dealloc-mismatch)
@@ -543,6 +571,7 @@ Feasibility CheckFeasibility(const ControlledPushRequest& q) {
     ControlledPushRequest farther = nominal;
     farther.start = q.start.Translated(away * extra);
     farther.plan_exact_checks = 0;  // only whether some candidate passes matters here
+    farther.plan_exact_rescues = 0;
     ControlledPushResult rf;
     int tried = 0;
     BestCandidate(farther, rf, tried);

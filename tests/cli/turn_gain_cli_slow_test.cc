@@ -37,8 +37,8 @@ TEST(CliTurnGain, LearnsThatABoxBelievedShortTurnsSlowerThanItsModelSays) {
 
 // The first criterion: the six start poses of the thesis' figures 5.8–5.10 (goal 0.7, −0.12, 0) succeed for
 // their objects in `exact` with the default noise. The cereal start (0.90, −0.27) failed from session 4 to 14 (8–36 mm);
-// with the learnt turn gain and the 6 cm final approach it ends 4.4 mm / 1.8° off (5.2 mm / 2.3° with --turn-gain
-// fixed).
+// with the learnt turn gain and the 6 cm final approach it ended 4.4 mm / 1.8° off (5.2 mm / 2.3° with --turn-gain
+// fixed), with the learnt nonholonomic point (session 16) 0.54 mm / 0.88°.
 TEST(CliTurnGain, TheThesisSixStartsReachTheGoal) {
   struct Start {
     const char* object;
