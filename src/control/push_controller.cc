@@ -299,7 +299,7 @@ PushPlan PushController::PlanPath(const geometry::Pose2& X_WO, const Eigen::Vect
   const double r = p_OC_end.norm();
   const Eigen::Vector2d h_O = -p_OC_end / r;
   plan.h_angle_rad = std::atan2(h_O.y(), h_O.x());
-  plan.p_OP0 = (point_gain_ * C2OfEdge(bp.edge) / r) * h_O;  // the contact rolls along its face: the same face
+  plan.p_OP0 = SteeredPointDistance(bp.edge, r) * h_O;  // the contact rolls along its face: the same face
   plan.curvature_max = MaxCurvature(p_OC);
   if (!(std::max(CurvatureCapacity(p_OC, 1), CurvatureCapacity(p_OC, -1)) > 1e-6)) return plan;
   // from the nonholonomic point of the contact now (the point the law steers) to the goal of the point of the
@@ -307,7 +307,7 @@ PushPlan PushController::PlanPath(const geometry::Pose2& X_WO, const Eigen::Vect
   const double r_now = p_OC.norm();
   const Eigen::Vector2d h_now = -p_OC / r_now;
   PathPose start, goal;
-  start.p = X_WO * ((point_gain_ * C2OfEdge(bp.edge) / r_now) * h_now);
+  start.p = X_WO * (SteeredPointDistance(bp.edge, r_now) * h_now);
   start.psi = X_WO.theta() + std::atan2(h_now.y(), h_now.x());
   goal.p = X_WG * plan.p_OP0;
   goal.psi = X_WG.theta() + plan.h_angle_rad;
@@ -422,11 +422,10 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   const Eigen::Vector2d n_in = -bp.normal;
   const double r = std::max(p_OC.norm(), 1e-6);
   const Eigen::Vector2d h_O = -p_OC / r;
-  const double c2 = C2OfEdge(bp.edge);
   const double l2 = turn_gain_ * ModelL2(bp.edge, r);  // the learnt turn gain scales the model's l₂
 
   // the nonholonomic point P = O + (c²/r) h and its goal; the unicycle frame of the goal: x along ψ_g
-  const Eigen::Vector2d p_OP = (point_gain_ * c2 / r) * h_O;  // the learnt point gain moves it along h
+  const Eigen::Vector2d p_OP = SteeredPointDistance(bp.edge, r) * h_O;  // the learnt point gain moves it along h
   const Eigen::Vector2d P_W = X_WO * p_OP;
   const Eigen::Vector2d P_goal_W = X_WG * p_OP;
   const double h_angle = std::atan2(h_O.y(), h_O.x());

@@ -295,7 +295,7 @@ void TurnGainEstimator::OnCamera(double stamp_s, const geometry::Pose2& X_WO) {
   if (old == nullptr) return;
   const double dy = f.y - old->y, dx = f.x - old->x, dz = f.z - old->z;
   if (std::abs(dy - point_gain_ * dx) > params_.point_gate_m) {
-    ++point_restarts_;  // a poke, an outlier, a slipping finger within the lag: this pair does not count
+    ++point_rejected_;  // a poke, an outlier, a slipping finger within the lag: this pair does not count
     return;
   }
   const double w0 = params_.lateral_noise_std_m * params_.lateral_noise_std_m /

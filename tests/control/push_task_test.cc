@@ -296,10 +296,10 @@ TEST_F(PointGainEstimatorTest, LearnsWhereThePointThatMovesAlongThePushLineIs) {
   EXPECT_NEAR(e.gain(), 1.4, 0.1);
   EXPECT_GT(e.point_pairs(), 40);
   // a poke shifts the box 10 mm sideways between two frames: the pairs across it are gated out, q̂ stays
-  const int rejected = e.point_restarts();
+  const int rejected = e.point_rejected();
   X_ = geometry::Pose2(X_.x() - 0.01 * std::sin(X_.theta()), X_.y() + 0.01 * std::cos(X_.theta()), X_.theta());
   t = Run(e, t, 1.5, 0.12, 1.4, 0.5);
-  EXPECT_GT(e.point_restarts(), rejected);
+  EXPECT_GT(e.point_rejected(), rejected);
   EXPECT_NEAR(e.point_gain(), 0.5, 0.05);
   // now the model's point is right (and turning the other way): forgotten within a few memory time constants
   t = Run(e, t, 16.0, -0.1, 1.0, 1.0);

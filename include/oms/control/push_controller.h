@@ -251,6 +251,9 @@ class PushController {
   }
   // the model's l₂ = r/(c² + r²) on face `edge` at distance r [m] from O (eq. 5.6), without the turn gain [1/m]
   double ModelL2(int edge, double r) const { return r / (C2OfEdge(edge) + r * r); }
+  // the distance [m] of the steered point ahead of O along h on face `edge` at distance r: the model's c²/r times the
+  // learnt point gain
+  double SteeredPointDistance(int edge, double r) const { return point_gain_ * C2OfEdge(edge) / r; }
   mechanics::MotionCone ConeAt(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in, int edge) const;
 
   models::BoxModel model_;

@@ -149,7 +149,7 @@ class TurnGainEstimator {
   double point_gain() const { return point_gain_; }
   int point_pairs() const { return point_pairs_; }
   /// pairs gated out (their lateral travel point_gate_m off q̂ X)
-  int point_restarts() const { return point_restarts_; }
+  int point_rejected() const { return point_rejected_; }
 
  private:
   struct Entry {
@@ -186,7 +186,7 @@ class TurnGainEstimator {
   Eigen::Vector2d point_p_ = Eigen::Vector2d::Zero();
   double szx_ = 0.0, szy_ = 0.0;
   double point_gain_ = 1.0;
-  int point_pairs_ = 0, point_restarts_ = 0;
+  int point_pairs_ = 0, point_rejected_ = 0;
 };
 
 /// Phases of one push, in order.
