@@ -248,7 +248,13 @@ void TurnGainEstimator::OnCamera(double stamp_s, double yaw_rad) {
 }
 
 void TurnGainEstimator::OnCamera(double stamp_s, const geometry::Pose2& X_WO) {
+  const int rejected_before = rejected_;
   OnCamera(stamp_s, X_WO.theta());
+  if (rejected_ > rejected_before) {
+    // the yaw jumped (a poke, a camera outlier): no pair may span this frame; the pairing starts again after it
+    point_frames_ = 0;
+    return;
+  }
   double integral = 0.0;
   int stretch = -1;
   const Entry* entry = nullptr;

@@ -301,6 +301,12 @@ TEST_F(PointGainEstimatorTest, LearnsWhereThePointThatMovesAlongThePushLineIs) {
   t = Run(e, t, 1.5, 0.12, 1.4, 0.5);
   EXPECT_GT(e.point_rejected(), rejected);
   EXPECT_NEAR(e.point_gain(), 0.5, 0.05);
+  // a poke that turns the box by 10° and shifts it 3 mm: the yaw gate drops the frame, no pair spans it
+  const int gain_rejected = e.rejected();
+  X_ = geometry::Pose2(X_.x() + 0.003, X_.y(), X_.theta() + 10.0 * 0.017453292519943295);
+  t = Run(e, t, 1.5, 0.12, 1.4, 0.5);
+  EXPECT_GT(e.rejected(), gain_rejected);
+  EXPECT_NEAR(e.point_gain(), 0.5, 0.05);
   // now the model's point is right (and turning the other way): forgotten within a few memory time constants
   t = Run(e, t, 16.0, -0.1, 1.0, 1.0);
   EXPECT_NEAR(e.point_gain(), 1.0, 0.05);
