@@ -301,11 +301,17 @@ TEST_F(PointGainEstimatorTest, LearnsWhereThePointThatMovesAlongThePushLineIs) {
   t = Run(e, t, 1.5, 0.12, 1.4, 0.5);
   EXPECT_GT(e.point_rejected(), rejected);
   EXPECT_NEAR(e.point_gain(), 0.5, 0.05);
-  // a poke that turns the box by 10° and shifts it 3 mm: the yaw gate drops the frame, no pair spans it
-  const int gain_rejected = e.rejected();
-  X_ = geometry::Pose2(X_.x() + 0.003, X_.y(), X_.theta() + 10.0 * 0.017453292519943295);
-  t = Run(e, t, 1.5, 0.12, 1.4, 0.5);
+  // a poke that turns the box by 10° and shifts it sideways by just what that turn predicts (q̂ X): the lateral
+  // gate cannot see it, the yaw gate drops the frame, and the pairing starts again after it — no pair for a lag
+  const int gain_rejected = e.rejected(), pairs_before = e.point_pairs();
+  const double jump = 10.0 * 0.017453292519943295, psi = X_.theta() + kHAngle;
+  const double shift = -0.5 * kDistance * jump;  // q ΔX of the jump
+  X_ = geometry::Pose2(X_.x() - shift * std::sin(psi), X_.y() + shift * std::cos(psi), X_.theta() + jump);
+  t = Run(e, t, 0.5, 0.12, 1.4, 0.5);
   EXPECT_GT(e.rejected(), gain_rejected);
+  EXPECT_EQ(e.point_pairs(), pairs_before);
+  t = Run(e, t, 1.0, 0.12, 1.4, 0.5);
+  EXPECT_GT(e.point_pairs(), pairs_before);
   EXPECT_NEAR(e.point_gain(), 0.5, 0.05);
   // now the model's point is right (and turning the other way): forgotten within a few memory time constants
   t = Run(e, t, 16.0, -0.1, 1.0, 1.0);
