@@ -266,6 +266,20 @@ BoundaryPoint Polygon::NearestBoundaryPoint(const Eigen::Vector2d& p) const {
   return best;
 }
 
+BoundaryPoint Polygon::NearestPointOnEdge(const Eigen::Vector2d& p, int edge) const {
+  const int n = size();
+  const int i = ((edge % n) + n) % n;
+  const Eigen::Vector2d& a = vertices_[i];
+  BoundaryPoint out;
+  out.edge = i;
+  out.edge_param = std::clamp((p - a).dot(edges_[i]) * inv_edge_sq_[i], 0.0, 1.0);
+  out.point = a + out.edge_param * edges_[i];
+  out.distance = (p - out.point).norm();
+  out.normal = normals_[i];
+  out.inside = Contains(p);
+  return out;
+}
+
 std::optional<RayHit> Polygon::IntersectRay(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir) const {
   if (!origin.allFinite() || !dir.allFinite() || !(dir.norm() > 0.0))
     throw std::invalid_argument("IntersectRay needs a finite origin and a finite non-zero direction, got origin " +

@@ -1,5 +1,6 @@
 #include "oms/geometry/polygon.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -148,6 +149,53 @@ TEST(Polygon, NearestBoundaryPointProperty) {
     if (b.edge_param > 1e-3 && b.edge_param < 1.0 - 1e-3) {
       EXPECT_FALSE(n.Contains(b.point + 1e-6 * b.normal));
       EXPECT_TRUE(n.Contains(b.point - 1e-6 * b.normal));
+    }
+  }
+}
+
+// The point of a given edge nearest a query: on that edge even where another lies nearer (a finger inside a believed
+// outline larger than the real one, near a corner), agreeing with NearestBoundaryPoint where that edge is the nearest,
+// and against 400 samples along the edge for random queries.
+TEST(Polygon, NearestPointOnEdge) {
+  const Polygon r = Polygon::Rectangle(2.0, 2.0);  // edges: 0 −y, 1 +x, 2 +y, 3 −x
+  // inside near the (+x, +y) corner, a little nearer +y: the nearest edge is +y, the +x face's point is (1, 0.75)
+  const V q(0.74, 0.75);
+  EXPECT_EQ(r.NearestBoundaryPoint(q).edge, 2);
+  BoundaryPoint b = r.NearestPointOnEdge(q, 1);
+  EXPECT_EQ(b.edge, 1);
+  EXPECT_NEAR(b.point.x(), 1.0, 1e-15);
+  EXPECT_NEAR(b.point.y(), 0.75, 1e-15);
+  EXPECT_NEAR(b.distance, 0.26, 1e-15);
+  EXPECT_NEAR(b.normal.x(), 1.0, 1e-15);
+  EXPECT_NEAR(b.normal.y(), 0.0, 1e-15);
+  EXPECT_TRUE(b.inside);
+  EXPECT_NEAR(b.edge_param, 0.875, 1e-15);
+  // index modulo the size, and beyond the edge's end: its end vertex, the edge's own normal
+  b = r.NearestPointOnEdge(V(3.0, 2.0), 1 + 4 * 3);
+  EXPECT_EQ(b.edge, 1);
+  EXPECT_NEAR(b.point.y(), 1.0, 1e-15);
+  EXPECT_NEAR(b.edge_param, 1.0, 1e-15);
+  EXPECT_NEAR(b.distance, std::sqrt(5.0), 1e-15);
+  EXPECT_NEAR(b.normal.x(), 1.0, 1e-15);
+  EXPECT_FALSE(b.inside);
+  EXPECT_EQ(r.NearestPointOnEdge(q, -3).edge, 1);
+  const Polygon n = Notch();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(-1.0, 4.0), uy(-1.0, 3.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const V p(ux(rng), uy(rng));
+    const int e = trial % n.size();
+    const BoundaryPoint on = n.NearestPointOnEdge(p, e);
+    double best = 1e9;
+    for (int k = 0; k <= 400; ++k) {
+      best = std::min(best, (n.vertex(e) + (k / 400.0) * (n.vertex(e + 1) - n.vertex(e)) - p).norm());
+    }
+    EXPECT_LE(on.distance, best + 1e-12);
+    EXPECT_GE(on.distance, best - 0.01);  // the samples are 400 per edge
+    EXPECT_EQ(on.inside, n.Contains(p));
+    const BoundaryPoint nearest = n.NearestBoundaryPoint(p);
+    if (nearest.edge == e && nearest.edge_param > 0.0 && nearest.edge_param < 1.0) {
+      EXPECT_NEAR((on.point - nearest.point).norm(), 0.0, 1e-12);
     }
   }
 }

@@ -56,6 +56,11 @@ class Polygon {
   bool Contains(const Eigen::Vector2d& p) const;
   /// Nearest boundary point, outward normal and inside flag for any query point.
   BoundaryPoint NearestBoundaryPoint(const Eigen::Vector2d& p) const;
+  /// The point of edge `edge` (v_edge → v_edge+1, index taken modulo size()) nearest p, with that edge's outward
+  /// normal and the inside flag: where a finger known to push that face touches it, even where another edge lies
+  /// nearer (a believed outline larger than the real one puts the finger inside it, and near a corner the nearest
+  /// edge is then the neighbouring face).
+  BoundaryPoint NearestPointOnEdge(const Eigen::Vector2d& p, int edge) const;
   /// First boundary crossing of the ray origin + t·dir, t ≥ 0 (dir need not be unit; t is returned for the unit
   /// direction). Edges are tested by the signs of 2D Plücker side products (the seed's Plücker test reduced to
   /// the plane). From inside the polygon this is the exit point. Empty if the ray misses.
