@@ -4,6 +4,9 @@
 #include <bit>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "internal/format.h"
 
 namespace oms::control {
 
@@ -30,14 +33,15 @@ PoseTracker::PoseTracker(const models::BoxModel& model, const Params& params) : 
 }
 
 void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen::Vector2d& v_WF, double radius_m,
-                            bool touching) {
+                            bool touching, int face_edge) {
   const double dt = t_s - t_;
   if (!(dt > 0.0)) return;
   t_ = t_s;
   if (!initialized_) return;
   if (touching && p_WF.allFinite() && v_WF.allFinite()) {
     const Eigen::Vector2d p_OF = X_.TransformToChild(p_WF);
-    const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OF);
+    const geometry::BoundaryPoint bp = face_edge >= 0 ? model_.support_O().NearestPointOnEdge(p_OF, face_edge)
+                                                      : model_.support_O().NearestBoundaryPoint(p_OF);
     // the finger centre's signed distance from the believed outline; inside it is possible when the real box is
     // smaller than believed
     const double sd = bp.inside ? -bp.distance : bp.distance;
@@ -179,6 +183,52 @@ TurnGainEstimator::TurnGainEstimator(const Params& params) : params_(params) {
         "lateral_noise_std_m, point_memory_s, point_lag_s and point_gate_m must be finite and > 0, "
         "0 < min_gain <= 1 <= max_gain and 0 < min_point_gain <= 1 <= max_point_gain finite");
   }
+}
+
+ContactSmoother::ContactSmoother(const Params& params) : params_(params) {
+  if (!(std::isfinite(params.time_constant_s) && params.time_constant_s >= 0.0 && std::isfinite(params.snap_m) &&
+        params.snap_m > 0.0)) {
+    throw std::invalid_argument("ContactSmoother: time_constant_s must be finite and >= 0 and snap_m finite and > 0, "
+                                "got " + internal::Str(params.time_constant_s) + " and " +
+                                internal::Str(params.snap_m));
+  }
+}
+
+Eigen::Vector2d ContactSmoother::Update(double t_s, const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WF,
+                                        bool touching, const geometry::Polygon& outline, double finger_radius_m,
+                                        int edge) {
+  const bool finite = std::isfinite(t_s) && X_WO.translation().allFinite() && std::isfinite(X_WO.theta()) &&
+                      p_WF.allFinite() && std::isfinite(finger_radius_m);
+  if (!touching || !finite || params_.time_constant_s <= 0.0) {
+    valid_ = false;
+    return p_WF;
+  }
+  const Eigen::Vector2d p_OF = X_WO.TransformToChild(p_WF);
+  const geometry::BoundaryPoint bp =
+      edge >= 0 ? outline.NearestPointOnEdge(p_OF, edge) : outline.NearestBoundaryPoint(p_OF);
+  const Eigen::Vector2d t_O(-bp.normal.y(), bp.normal.x());  // ẑ × n, n the outward normal
+  if (valid_ && bp.edge == edge_) {
+    // the roll: a sphere at rest in W, seen from an object that turned by Δθ, moves by −ρ Δθ along t
+    p_OF_ -= finger_radius_m * geometry::WrapAngle(X_WO.theta() - theta_) * t_O;
+    const double along = t_O.dot(p_OF - p_OF_);
+    if (std::abs(along) > params_.snap_m) {
+      valid_ = false;
+      ++restarts_;
+    } else {
+      const double a = 1.0 - std::exp(-std::max(0.0, t_s - t_) / params_.time_constant_s);
+      p_OF_ += a * along * t_O + bp.normal.dot(p_OF - p_OF_) * bp.normal;
+    }
+  } else {
+    valid_ = false;
+  }
+  if (!valid_) {
+    valid_ = true;
+    edge_ = bp.edge;
+    p_OF_ = p_OF;
+  }
+  t_ = t_s;
+  theta_ = X_WO.theta();
+  return X_WO * p_OF_;
 }
 
 void TurnGainEstimator::Propagate(double t_s, double omega_model_radps, bool pushing, double point_distance_m,
@@ -325,7 +375,8 @@ PushTask::PushTask(const models::BoxModel& believed, const geometry::Pose2& X_WG
       filter_(believed, params.filter),
       camera_(believed),
       turn_gain_(params.turn_gain),
-      X_WWhat_(params.camera_calibration.Inverse()) {}
+      X_WWhat_(params.camera_calibration.Inverse()),
+      contact_(params.contact_smoothing) {}
 
 void UseCameraCalibration(PushTaskParams& params, const geometry::Pose2& X_hatW_W, double residual_std_m,
                           double residual_std_rad) {
@@ -530,8 +581,12 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     }
   }
   if (finger) {
+    // the face the finger pushes, once it approaches it: the contact is there even where the believed outline (a
+    // size error) puts another face nearer the finger
+    const int pushed_face =
+        point_ && (phase_ == TaskPhase::kApproach || phase_ == TaskPhase::kPush) ? point_->edge : -1;
     tracker_.Propagate(t_s, p_WF_.head<2>(), v_WF_.head<2>(), params_.finger_radius_m,
-                       touching_ && phase_ == TaskPhase::kPush);
+                       touching_ && phase_ == TaskPhase::kPush, pushed_face);
     if (have_finger_) {
       prediction::FingerInput in;
       in.t_s = t_s;
@@ -540,6 +595,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
       in.f_W = force_N_.head<2>();
       in.radius_m = params_.finger_radius_m;
       in.touching = touching_ && phase_ != TaskPhase::kWaitForCamera && phase_ != TaskPhase::kToPreContact;
+      in.face_edge = pushed_face;
       filter_.Propagate(in);
       camera_.Propagate(in);
     }
@@ -550,9 +606,11 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
     const geometry::Pose2& X_now = estimate();
     const bool pushing = phase_ == TaskPhase::kPush && touching_ && last_.status == PushStatus::kPushing;
     const Eigen::Vector2d p_OF = X_now.TransformToChild(p_WF_.head<2>());
-    const double omega = pushing ? controller_.ModelTurnRate(p_OF, X_now.RotateToChild(v_WF_.head<2>())) : 0.0;
+    const int edge = point_ ? point_->edge : -1;
+    const double omega =
+        pushing ? controller_.ModelTurnRate(p_OF, X_now.RotateToChild(v_WF_.head<2>()), edge) : 0.0;
     double h_angle = 0.0;
-    const double point_distance = pushing ? controller_.ModelPointDistance(p_OF, &h_angle) : 0.0;
+    const double point_distance = pushing ? controller_.ModelPointDistance(p_OF, &h_angle, edge) : 0.0;
     turn_gain_.Propagate(t_s, omega, pushing, point_distance, h_angle);
     controller_.set_turn_gain(turn_gain_.gain());
     if (params_.adapt_point) controller_.set_point_gain(turn_gain_.point_gain());
@@ -667,13 +725,16 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
           plan_.path.length_m() - path_s_ > plan_.lead_in_m + params_.controller.near_distance_m) {
         Plan(t_s, /*keep_unless_no_longer=*/true);
       }
-      last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, FaceOffset(), &plan_, &path_s_);
+      // the contact on the face being pushed, the finger's roll smoothing the estimate's error along it
+      const Eigen::Vector2d p_WF_law =
+          contact_.Update(t_s, X, p_WF_.head<2>(), touching_, model_.support_O(), r, point_->edge);
+      last_ = controller_.Compute(X, p_WF_law, r, X_WG_, FaceOffset(), &plan_, &path_s_, point_->edge);
       if (last_.on_path && replans_ < params_.max_replans &&
           (std::abs(last_.path_lateral_m) > params_.replan_lateral_m ||
            std::abs(last_.path_heading_rad) > params_.replan_heading_rad)) {
         ++replans_;
         Plan(t_s);
-        last_ = controller_.Compute(X, p_WF_.head<2>(), r, X_WG_, FaceOffset(), &plan_, &path_s_);
+        last_ = controller_.Compute(X, p_WF_law, r, X_WG_, FaceOffset(), &plan_, &path_s_, point_->edge);
       }
       if (last_.status == PushStatus::kPushing && touching_ && replacements_ < params_.max_replacements) {
         const Eigen::Vector2d h = -last_.p_OC.normalized();  // the contact the law just found

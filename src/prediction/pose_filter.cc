@@ -56,10 +56,12 @@ struct Touch {
   geometry::BoundaryPoint bp;
   double signed_distance = 0.0;  // of the finger centre from the outline, > 0 outside [m]
 };
-Touch FindTouch(const geometry::Polygon& outline_O, const Vec3& pose, const Eigen::Vector2d& p_WF) {
+// (on face `edge` if known, >= 0)
+Touch FindTouch(const geometry::Polygon& outline_O, const Vec3& pose, const Eigen::Vector2d& p_WF, int edge) {
   const geometry::Pose2 X(pose.x(), pose.y(), pose.z());
+  const Eigen::Vector2d p_OF = X.TransformToChild(p_WF);
   Touch t;
-  t.bp = outline_O.NearestBoundaryPoint(X.TransformToChild(p_WF));
+  t.bp = edge >= 0 ? outline_O.NearestPointOnEdge(p_OF, edge) : outline_O.NearestBoundaryPoint(p_OF);
   t.signed_distance = t.bp.inside ? -t.bp.distance : t.bp.distance;
   return t;
 }
@@ -119,7 +121,7 @@ double PoseFilter::TouchWindow(const FingerInput& in) const {
   // to the believed face may be off by what the estimate does not know (pose, the face's offset δ): accept it within
   // three of its standard deviations, and never less than touch_window_m
   if (!in.touching) return params_.touch_window_m;
-  const Touch touch = FindTouch(model_.support_O(), x_.head<3>(), in.p_WF);
+  const Touch touch = FindTouch(model_.support_O(), x_.head<3>(), in.p_WF, in.face_edge);
   const auto H = TouchJacobian(Rot(x_(2)) * touch.bp.normal, x_.head<3>(), in.p_WF);
   double S = H * P_ * H.transpose() + params_.touch_std_m * params_.touch_std_m;
   if (touch.bp.edge != touched_edge_) {
@@ -208,7 +210,7 @@ PoseFilter::Covariance PoseFilter::Advance(const FingerInput& in) {
 
   // touch: the finger's centre lies radius + δ off the real face, along the face's normal
   if (in.touching) {
-    const Touch touch = FindTouch(model_.support_O(), x_.head<3>(), in.p_WF);
+    const Touch touch = FindTouch(model_.support_O(), x_.head<3>(), in.p_WF, in.face_edge);
     // on a face, at least a finger radius from its corners: near a corner the finger may touch the other face
     const double edge_length =
         (model_.support_O().vertex(touch.bp.edge + 1) - model_.support_O().vertex(touch.bp.edge)).norm();

@@ -318,6 +318,34 @@ TEST_F(PushControllerTest, TheTurnGainScalesTheBelievedTurnAndModelTurnRateIsThe
   EXPECT_EQ(fast.turn_gain(), 1.7);
 }
 
+// A believed outline 12 mm larger per side than the real box (δ̂ = −12 mm) puts the finger pushing the −x face 12 mm
+// inside it; near the +y corner the +y face is then the nearest edge (11 mm), and the law took the contact there
+// (a push direction 13° off). Told the face it pushes, the contact is on it: the −x face's point level with the
+// finger, and the turn rate and the nonholonomic point follow it.
+TEST_F(PushControllerTest, TheContactIsOnThePushedFaceWhereTheBeliefIsLargerThanTheBox) {
+  const Pose2 X(0.5, 0.0, 0.0), goal(0.8, 0.0, 0.0);
+  // the finger centre 12 mm inside the −x face (edge 3) and 11 mm inside the +y face (edge 2)
+  const Eigen::Vector2d p_WF = X * Eigen::Vector2d(-0.045 + 0.012, 0.045 - 0.011);
+  const double delta = -0.012 - kRadius;  // δ̂: the centre touches ρ + δ̂ = −12 mm off the believed −x face
+  const Eigen::Vector2d p_O = X.TransformToChild(p_WF);
+  ASSERT_EQ(model_.support_O().NearestBoundaryPoint(p_O).edge, 2);
+  const PushCommand nearest = controller_.Compute(X, p_WF, kRadius, goal, delta);
+  EXPECT_EQ(nearest.edge, 2);
+  const PushCommand on_face = controller_.Compute(X, p_WF, kRadius, goal, delta, nullptr, nullptr, 3);
+  ASSERT_EQ(on_face.status, PushStatus::kPushing);
+  EXPECT_EQ(on_face.edge, 3);
+  EXPECT_NEAR(on_face.p_OC.x(), -0.045, 1e-12);
+  EXPECT_NEAR(on_face.p_OC.y(), p_O.y(), 1e-12);
+  const Eigen::Vector2d v_O(0.03, 0.01);
+  const Eigen::Vector2d on_minus_x(-0.045, p_O.y());
+  EXPECT_NEAR(controller_.ModelTurnRate(p_O, v_O, 3), controller_.ModelTurnRate(on_minus_x, v_O), 1e-12);
+  EXPECT_NE(controller_.ModelTurnRate(p_O, v_O), controller_.ModelTurnRate(on_minus_x, v_O));
+  double h_face = 0.0, h_edge = 0.0;
+  EXPECT_NEAR(controller_.ModelPointDistance(p_O, &h_edge, 3), controller_.ModelPointDistance(on_minus_x, &h_face),
+              1e-12);
+  EXPECT_NEAR(h_edge, h_face, 1e-12);
+}
+
 TEST_F(PushControllerTest, ThePointGainMovesTheSteeredPointAlongThePushLine) {
   // ModelPointDistance is the model's c²/r: the point that far ahead of O along h moves along h only (CalcPush)
   const Eigen::Vector2d n_in(1.0, 0.0);

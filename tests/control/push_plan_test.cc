@@ -1,7 +1,9 @@
 // The planned push: curvature capacity of a contact, the rolling contact, the plan's ends, the pushing point the
 // plans choose (docs/control.md, "The planned path").
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -84,6 +86,73 @@ TEST(RollingContact, MovesTheContactByTheFingerRadiusTimesTheTurn) {
   const double dtheta = world.truth().X_WO.theta() - theta0;
   ASSERT_GT(std::abs(dtheta), 10.0 * kDeg);  // the test needs a real turn
   EXPECT_NEAR(contact_u() - u0, rho * dtheta, 2e-4) << "turned " << dtheta / kDeg << " deg";
+}
+
+// The contact the law steers by (ContactSmoother), on the same off-centre push in the simulator's own-model world
+// (its contact mechanics, not the smoother's roll): seen from the true pose it stays on the measured finger to 0.02 mm
+// while the box turns more than 10°; seen from an estimate whose error wanders like a filter's (0.5 mm per axis and
+// 0.3°, correlated over 0.2 s) its error along the face is under 0.3 of the raw one's; a 5 mm jump of the finger
+// along the face (a slip) restarts it on the measurement; NaN input hands the measurement through.
+TEST(ContactSmoother, FollowsTheRollAndAveragesTheEstimatesErrorAlongTheFace) {
+  sim::Scenario s;
+  s.object = *models::FindCatalogObject("ice-tea");
+  s.truth = sim::TruthKind::kEllipsoid;
+  s.initial_pose = Pose2(0.8, -0.2, 0.0);
+  const double rho = 0.01;
+  s.finger.radius_m = rho;
+  s.finger_height_m = 0.03;
+  s.duration_s = 10.0;
+  const double half = 0.045;
+  s.finger_start_W = Eigen::Vector2d(0.8 - half - rho - 0.002, -0.2 + 0.015);
+  sim::World world(s);
+  const models::BoxModel model(s.object);
+  const geometry::Polygon& outline = model.support_O();
+  for (int i = 0; i < 300 && !world.truth().in_contact; ++i) world.Step(Eigen::Vector3d(0.02, 0.0, 0.0));
+  ASSERT_TRUE(world.truth().in_contact);
+  ContactSmoother exact, noisy;
+  sim::Rng rng(7, 1);
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();  // the estimate's error (x, y, θ): AR(1), 0.2 s, at 100 Hz
+  const double keep = std::exp(-0.01 / 0.2), kick = std::sqrt(1.0 - keep * keep);
+  const double theta0 = world.truth().X_WO.theta();
+  double max_exact = 0.0, raw_sq = 0.0, smooth_sq = 0.0;
+  int n = 0;
+  for (int i = 0; i < 2500; ++i) {
+    world.Step(Eigen::Vector3d(0.02, 0.0, 0.0));
+    if (i % 10 != 0) continue;
+    ASSERT_TRUE(world.truth().in_contact);
+    const Pose2& X = world.truth().X_WO;
+    const Eigen::Vector2d p_WF = world.finger().p_WF.head<2>();
+    const Eigen::Vector2d along(0.0, 1.0);  // the −x face: t = ẑ × (−x) = −y, either sign measures the error
+    const Eigen::Vector2d p_exact = exact.Update(world.time(), X, p_WF, true, outline, rho);
+    max_exact = std::max(max_exact, std::abs(along.dot(X.TransformToChild(p_exact) - X.TransformToChild(p_WF))));
+    e = keep * e + kick * Eigen::Vector3d(rng.Normal(0.0, 5e-4), rng.Normal(0.0, 5e-4), rng.Normal(0.0, 0.3 * kDeg));
+    const Pose2 X_est(X.x() + e.x(), X.y() + e.y(), X.theta() + e.z());
+    const Eigen::Vector2d p_smooth = noisy.Update(world.time(), X_est, p_WF, true, outline, rho);
+    if (i < 500) continue;  // the smoothed one settles first
+    // what the law would take as the contact, in the estimate's frame, against the true contact in the true frame
+    const double truth = along.dot(X.TransformToChild(p_WF));
+    raw_sq += std::pow(along.dot(X_est.TransformToChild(p_WF)) - truth, 2);
+    smooth_sq += std::pow(along.dot(X_est.TransformToChild(p_smooth)) - truth, 2);
+    ++n;
+  }
+  ASSERT_GT(std::abs(world.truth().X_WO.theta() - theta0), 10.0 * kDeg);  // the test needs a real roll
+  EXPECT_LT(max_exact, 2e-5);
+  const double raw_rms = std::sqrt(raw_sq / n), smooth_rms = std::sqrt(smooth_sq / n);
+  EXPECT_GT(raw_rms, 3e-4);  // the estimate's error is really there
+  EXPECT_LT(smooth_rms, 0.3 * raw_rms) << "raw " << raw_rms << " smoothed " << smooth_rms;
+  EXPECT_EQ(exact.restarts(), 0);
+  // a slip: the finger jumps 5 mm along the face
+  const Pose2& X = world.truth().X_WO;
+  const Eigen::Vector2d slipped = world.finger().p_WF.head<2>() + X.RotateToParent(Eigen::Vector2d(0.0, 0.005));
+  const Eigen::Vector2d p_after = exact.Update(world.time() + 0.01, X, slipped, true, outline, rho);
+  EXPECT_EQ(exact.restarts(), 1);
+  EXPECT_NEAR((p_after - slipped).norm(), 0.0, 1e-12);
+  const Eigen::Vector2d nan_finger(std::nan(""), 0.0);
+  EXPECT_TRUE(exact.Update(world.time() + 0.02, X, nan_finger, true, outline, rho).hasNaN());
+  const Eigen::Vector2d p_next = exact.Update(world.time() + 0.03, X, slipped, true, outline, rho);
+  EXPECT_NEAR((p_next - slipped).norm(), 0.0, 1e-12);  // after the NaN: from the measurement again
+  EXPECT_THROW(ContactSmoother(ContactSmoother::Params{-1.0, 0.003}), std::invalid_argument);
+  EXPECT_THROW(ContactSmoother(ContactSmoother::Params{3.0, 0.0}), std::invalid_argument);
 }
 
 // The plan runs from the current contact's nonholonomic point (its pose: θ + ∠h) to the goal pose of the point

@@ -193,10 +193,12 @@ class PushController {
   /// the real face lies outside the believed one; the finger touches when its centre is r + δ̂ off the believed
   /// face (±r/2). Allocation-free.
   /// With a valid `plan` (and Guidance::kPlannedPath) the law tracks the plan: `path_s` carries the arc length
-  /// of the last projection from step to step (start it at 0).
+  /// of the last projection from step to step (start it at 0). `contact_edge` >= 0: the face the finger pushes; the
+  /// contact is on it (Polygon::NearestPointOnEdge) even where another edge of the believed outline lies nearer the
+  /// finger (−1: the nearest edge).
   PushCommand Compute(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WF, double finger_radius_m,
                       const geometry::Pose2& X_WG, double face_offset_m = 0.0, const PushPlan* plan = nullptr,
-                      double* path_s = nullptr) const;
+                      double* path_s = nullptr, int contact_edge = -1) const;
 
   /// The plan for a push from X_WO with the contact at p_OC (on the believed outline, O) to the goal X_WG, with the
   /// finger radius ρ the contact rolls with: turning radius 1/(share × the larger one-sided capacity at p_OC),
@@ -229,7 +231,8 @@ class PushController {
 
   /// The object's turn rate ω [rad/s] the law's model (turn gain 1) predicts for the finger on the outline point
   /// nearest p_OC moving with v_O (the finger's velocity, axes of O) [m/s]: ω = −l₂ v·(ẑ × h) (eq. 5.6).
-  double ModelTurnRate(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& v_O) const;
+  /// `edge` >= 0: the contact on that face (as Compute's contact_edge).
+  double ModelTurnRate(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& v_O, int edge = -1) const;
   /// The turn gain g: the law believes the object turns g times as fast as its model says (ω = −g l₂ v_l), in its
   /// lateral command, the curvature capacities and the plans. 1 by default; PushTask sets what TurnGainEstimator
   /// learns during the push. @throws std::invalid_argument unless finite and > 0.
@@ -237,7 +240,7 @@ class PushController {
   double turn_gain() const { return turn_gain_; }
   /// The model's nonholonomic point for the finger on the outline point nearest p_OC: its distance c²/r ahead of O
   /// along h [m] (turn and point gain 1), and ∠h in O [rad] in `h_angle_rad` if given; 0 for a contact at O.
-  double ModelPointDistance(const Eigen::Vector2d& p_OC, double* h_angle_rad = nullptr) const;
+  double ModelPointDistance(const Eigen::Vector2d& p_OC, double* h_angle_rad = nullptr, int edge = -1) const;
   /// The point gain q: the law believes the point that moves along h only lies q c²/r ahead of O (the point it
   /// steers, in its command and its plans). 1 by default; PushTask sets what TurnGainEstimator learns during the
   /// push. @throws std::invalid_argument unless finite and > 0.

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "oms/control/push_controller.h"
+#include "oms/geometry/polygon.h"
 #include "oms/geometry/pose2.h"
 #include "oms/models/box_model.h"
 #include "oms/prediction/pose_filter.h"
@@ -57,8 +58,10 @@ class PoseTracker {
   double face_offset() const { return state_(3); }
   int resets() const { return resets_; }
 
-  /// Moves the estimate to time t_s with the finger (centre p_WF, velocity v_WF, radius) pushing if `touching`.
-  void Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen::Vector2d& v_WF, double radius_m, bool touching);
+  /// Moves the estimate to time t_s with the finger (centre p_WF, velocity v_WF, radius) pushing if `touching`;
+  /// `face_edge` >= 0: the face it pushes (FingerInput::face_edge).
+  void Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen::Vector2d& v_WF, double radius_m, bool touching,
+                 int face_edge = -1);
   /// Corrects with a camera frame (its stamp is in the past).
   void OnCamera(const sim::CameraReading& frame);
 
@@ -189,6 +192,45 @@ class TurnGainEstimator {
   int point_pairs_ = 0, point_rejected_ = 0;
 };
 
+/// Where the finger touches the face, as the law sees it. The contact's position along the face comes from the
+/// finger (proprioception) seen from the estimated object frame, so every error of the estimate along the face is an
+/// error of the contact offset e, and the law's push direction h turns by e/r (r = |p_OC|): on the cereal box's long
+/// faces (r = 2.6 cm) the estimate's 0.5 mm along the face are 1.1° of h, while the camera's yaw noise leaves 0.3°
+/// in the estimate. The law's goal frame turns with h, so its lateral error picks up x e/r (x the distance still to
+/// go along the push): 2 mm at 10 cm (docs/control.md, "Session 17"). But a sticking fingertip only rolls: seen from
+/// the object, a sphere of radius ρ at rest in W moves along the face by −ρ Δθ t (t = ẑ × n, n the face's outward
+/// normal) when the object turns by Δθ. This predicts the finger centre in O by that roll and corrects it towards
+/// the measurement with a time constant; the component along n stays the measurement's (the touch and the gap need
+/// it). The prediction restarts where the finger is measured whenever it stops touching, changes face, or the two
+/// part by more than snap_m (the finger slipped, the estimate jumped).
+class ContactSmoother {
+ public:
+  struct Params {
+    double time_constant_s = 3.0;  ///< how fast the prediction follows the measurement [s]; 0: no smoothing
+    double snap_m = 0.003;         ///< restart when the prediction is this far from the measurement along the face [m]
+  };
+  ContactSmoother() : ContactSmoother(Params{}) {}
+  /// @throws std::invalid_argument unless time_constant_s >= 0 and snap_m > 0, both finite.
+  explicit ContactSmoother(const Params& params);
+  /// At robot time t_s: the estimate X_WO, the measured finger centre p_WF (W) and whether it touches. Returns the
+  /// finger centre for the law, in W: the measurement itself when not touching, at a restart, or for non-finite
+  /// input (which also restarts).
+  /// `edge` >= 0: the face the finger pushes (Polygon::NearestPointOnEdge), else the nearest edge.
+  Eigen::Vector2d Update(double t_s, const geometry::Pose2& X_WO, const Eigen::Vector2d& p_WF, bool touching,
+                         const geometry::Polygon& outline, double finger_radius_m, int edge = -1);
+  /// Forget the prediction: the next Update starts from the measurement.
+  void Reset() { valid_ = false; }
+  int restarts() const { return restarts_; }
+
+ private:
+  Params params_;
+  bool valid_ = false;
+  int edge_ = -1;
+  double t_ = 0.0, theta_ = 0.0;
+  Eigen::Vector2d p_OF_ = Eigen::Vector2d::Zero();
+  int restarts_ = 0;
+};
+
 /// Phases of one push, in order.
 /// kBackOff: the contact left the usable part of the face (a poke, slip towards a corner): back off along the face
 /// normal, then go to a new pre-contact point on the same face and approach again.
@@ -292,6 +334,9 @@ struct PushTaskParams {
   /// PushController::set_point_gain) and let the law steer that point. Needs adapt_turn_gain.
   bool adapt_point = true;
   TurnGainEstimator::Params turn_gain;
+  /// The contact the law steers by: the finger centre predicted by its roll on the face and corrected towards the
+  /// measurement (ContactSmoother). time_constant_s 0: the measurement as it comes.
+  ContactSmoother::Params contact_smoothing;
   /// The push stops (end_reason "force_limit") when the measured force, tare removed, exceeds this [N]; +inf: no
   /// limit (the simulator sets one per object: sim::ForceLimit).
   double max_force_N = std::numeric_limits<double>::infinity();
@@ -422,6 +467,7 @@ class PushTask {
   int tracker_resets_seen_ = 0;
   Eigen::Vector2d back_off_from_W_ = Eigen::Vector2d::Zero(), back_off_dir_W_ = Eigen::Vector2d::Zero();
   int detour_sign_ = 0;  // to the pre-contact point around the object: +1 counter-clockwise, −1 clockwise, 0 not yet
+  ContactSmoother contact_;  // the contact the law steers by
   double min_goal_distance_m_ = 1e9;  // the estimate's closest approach to the goal during the push [m]
   void Replace(int edge, double t_s, bool disturbed = false);
   void Plan(double t_s, bool keep_unless_no_longer = false);

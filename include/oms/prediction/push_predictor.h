@@ -28,6 +28,9 @@ struct FingerInput {
   Eigen::Vector2d f_W = Eigen::Vector2d::Zero();   ///< force of the finger on the object, tare removed [N]
   double radius_m = 0.01;                          ///< fingertip radius [m]
   bool touching = false;                           ///< the force sensor says the finger touches the object
+  /// the face (outline edge) the finger pushes, when the caller knows it: the contact is on that face
+  /// (Polygon::NearestPointOnEdge) even where another edge of the believed outline lies nearer; −1: the nearest edge
+  int face_edge = -1;
 };
 
 /// The predictor's input from a robot's finger reading (3D, W; the table-plane part is used), the force of the
