@@ -566,8 +566,10 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"duration_s", r.duration_s},
             {"push_time_s", r.push_time_s},
             {"faces_touched", r.faces_touched},
+            {"faces_touched_estimated", r.faces_touched_estimated},
             {"finger_slip_fraction", r.finger_slip_fraction},
             {"cone_limited_fraction", r.cone_limited_fraction},
+            {"late_turn_deg", r.late_turn_rad * kDeg},
             {"turn_gain", r.turn_gain},
             {"turn_gain_pairs", r.turn_gain_pairs},
             {"point_gain", r.point_gain},
@@ -585,8 +587,16 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
                              {"y_min", q.workspace_min_W_m.y()}, {"y_max", q.workspace_max_W_m.y()}}},
             {"workspace_exceeded_m", r.workspace_exceeded_m},
             {"predicted_error_mm", 1e3 * r.feasibility.predicted_error_m},
-            {"predicted_error_deg", r.feasibility.predicted_error_rad * kDeg}};
+            {"predicted_error_deg", r.feasibility.predicted_error_rad * kDeg},
+            {"predicted_late_turn_deg", r.feasibility.predicted_late_turn_rad * kDeg}};
   j["reason"] = r.declined ? json(r.feasibility.reason) : json(nullptr);
+  // what the planner chose to push (face −1: the task chose by its own planned paths)
+  const oms::control::PushTaskParams& plan = r.feasibility.task;
+  j["plan"] = {{"face", plan.face_edge},
+               {"push_angle_deg", plan.push_angle_rad * kDeg},
+               {"homing_gain", plan.controller.homing_gain},
+               {"guidance", oms::control::ToString(plan.controller.guidance)},
+               {"candidates_tried", r.feasibility.candidates_tried}};
   j["extra_distance_m"] = r.declined && r.feasibility.extra_distance_m > 0 ? json(r.feasibility.extra_distance_m)
                                                                            : json(nullptr);
   j["arm"] = r.arm_used ? json{{"start_tilt_deg", r.arm_tilt_deg},

@@ -1,6 +1,7 @@
 #include "oms/sim/controlled_push.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -19,6 +20,8 @@ namespace {
 
 // stream of the parameter mismatch draws (sensors use their own streams of the same seed)
 constexpr std::uint64_t kMismatchStream = 0x6d69736d61746368ULL;  // "mismatch"
+// ControlledPushResult::late_turn_rad counts the turn from this distance to the goal on [m]
+constexpr double kLateTurnDistance_m = 0.06;
 // the finger starts this far behind the pre-contact point [m]
 constexpr double kFingerStartBehind_m = 0.05;
 // stream of the arm's torque sensors
@@ -161,6 +164,9 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   std::vector<Eigen::Vector3d> arm_points_W;  // logged arm drawing (joint origins)
   Readings readings;
   double over_limit_since = -1.0;
+  double late_yaw = std::numeric_limits<double>::quiet_NaN();  // the truth's yaw where it came within 6 cm
+  const models::BoxModel truth_model(s.object);
+  std::uint32_t true_faces = 0;  // the real object's faces the finger touched, one bit per outline edge
   while (!task.done() && !world.done()) {
     const Eigen::Vector3d v_task = task.Update(world.time(), readings.force, readings.finger, readings.camera);
     if (!v_task.allFinite()) out.nonfinite_command = true;
@@ -199,6 +205,15 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
           .Field("estimator", control::ToString(task_params.estimator)).Field("phase", control::ToString(task.phase()))
           .End();
     }
+    if (task.phase() == control::TaskPhase::kPush && std::isnan(late_yaw) &&
+        (world.truth().X_WO.translation() - q.goal.translation()).norm() < kLateTurnDistance_m) {
+      late_yaw = world.truth().X_WO.theta();
+    }
+    if (world.truth().in_contact) {
+      const Eigen::Vector2d p_OF = world.truth().X_WO.TransformToChild(world.finger().p_WF.head<2>());
+      const int edge = truth_model.support_O().NearestBoundaryPoint(p_OF).edge;
+      true_faces |= 1u << static_cast<unsigned>(edge % 32);
+    }
     if (task.phase() == control::TaskPhase::kPush && world.truth().in_contact) {
       ++push_steps;
       if (task.last_command().status == control::PushStatus::kPushing && task.last_command().cone_limited) {
@@ -221,8 +236,10 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   out.final_pose = world.truth().X_WO;
   out.final_error_m = (out.final_pose.translation() - q.goal.translation()).norm();
   out.final_error_rad = std::abs(geometry::WrapAngle(out.final_pose.theta() - q.goal.theta()));
+  out.late_turn_rad = std::isnan(late_yaw) ? 0.0 : std::abs(geometry::WrapAngle(out.final_pose.theta() - late_yaw));
   out.duration_s = world.time();
-  out.faces_touched = task.faces_touched();
+  out.faces_touched = std::popcount(true_faces);
+  out.faces_touched_estimated = task.faces_touched();
   out.finger_slip_fraction = push_steps > 0 ? static_cast<double>(slip_steps) / static_cast<double>(push_steps) : 0.0;
   out.cone_limited_fraction =
       push_steps > 0 ? static_cast<double>(cone_steps) / static_cast<double>(push_steps) : 0.0;
@@ -351,7 +368,10 @@ namespace {
 // the push lines × homing gains the planner tries on face `edge` (beta: the usable half-cone)
 void AddFaceCandidates(const ControlledPushRequest& q, int edge, double beta,
                        std::vector<control::PushTaskParams>& out) {
-  for (double share : {0.0, -0.5, 0.5}) {
+  // the push lines: along the normal, and leaning by half and the whole of the usable half-cone either way (the
+  // whole added in session 17: a goal off the face's normal needs no S-turn on a leaning line; on 200 cereal goals
+  // in the own-model world the declines fell from 6.5 to 2.5 %, docs/control.md, "Session 17")
+  for (double share : {0.0, -0.5, 0.5, -1.0, 1.0}) {
     for (double k : {2.0, 2.5, 3.0}) {
       control::PushTaskParams t = q.task;
       t.face_edge = edge;
@@ -556,6 +576,7 @@ Feasibility CheckFeasibility(const ControlledPushRequest& q) {
   f.task = BestCandidate(nominal, r, f.candidates_tried);
   f.predicted_error_m = r.final_error_m;
   f.predicted_error_rad = r.final_error_rad;
+  f.predicted_late_turn_rad = r.late_turn_rad;
   if (r.reached) return f;
   f.feasible = false;
   f.reason = "the best of " + std::to_string(f.candidates_tried) +

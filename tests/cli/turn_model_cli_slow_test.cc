@@ -12,9 +12,9 @@ namespace {
 using nlohmann::json;
 
 // Cereal bench trial 1 (`oms bench control --object cereal --trials 100 --seed 1 --world exact --mismatch 0`): the
-// box pushed across its long face and turned 30°. With the model's one c the law passes the goal 16 mm and 5° off
-// (its own model predicted 1 mm: the exact surface turns the box faster than it believes); with the cone-edge fit,
-// whose own model is that fit, it is reached within 0.3 mm and 0.3°
+// box pushed across its long face and turned 30°. With the model's one c the law passes the goal 7.6 mm off (16 mm
+// and 5° before session 17's contact smoothing; its own model predicted 1 mm: the exact surface turns the box faster
+// than it believes); with the cone-edge fit, whose own model is that fit, it is reached within 1.3 mm (0.3 mm before)
 TEST(CliTurnModel, TheConeEdgeFitReachesABroadsideGoalTheEllipsoidLawMisses) {
   const std::string push =
       "push cereal --from 0.6561,-0.2165,2.61 --to 0.8734,-0.1184,32.59 --world exact --seed 1000004 --json";
@@ -23,9 +23,9 @@ TEST(CliTurnModel, TheConeEdgeFitReachesABroadsideGoalTheEllipsoidLawMisses) {
   EXPECT_EQ(ellipsoid["turn_model"], "ellipsoid");
   EXPECT_EQ(fitted["turn_model"], "cone-edge");
   EXPECT_FALSE(ellipsoid["reached"].get<bool>());
-  EXPECT_GT(ellipsoid["final_error_mm"].get<double>(), 10.0);
+  EXPECT_GT(ellipsoid["final_error_mm"].get<double>(), 6.0);
   EXPECT_TRUE(fitted["reached"].get<bool>());
-  EXPECT_LT(fitted["final_error_mm"].get<double>(), 1.0);
+  EXPECT_LT(fitted["final_error_mm"].get<double>(), 2.0);
   EXPECT_LT(fitted["final_error_deg"].get<double>(), 1.0);
   EXPECT_EQ(fitted["faces_touched"].get<int>(), 1);
 }

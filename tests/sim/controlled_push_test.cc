@@ -131,6 +131,7 @@ TEST(ControlledPush, ChoosesAmongPassingCandidatesOnTheExactSurfaceOfTheBelieved
 // with the share of the push clipped to the cone, it pushes one with curvature in reserve, which reaches the goal.
 // With the 4 cm final approach this was found with (sessions 1–14): the 6 cm approach of session 15 brings even the
 // saturating candidate within the bounds here (3.7 mm), so the scenario would no longer tell the rankings apart.
+// Likewise without the contact smoothing of session 17, with which the error-ranked candidate ends 0.63 mm off.
 TEST(ControlledPush, PrefersPassingCandidatesWithCurvatureInReserve) {
   const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
   ControlledPushRequest q = Request("ice-tea", Pose2(0.8288172759571466, -0.2047439889776298, 50.818326905720475 * kDeg),
@@ -140,6 +141,7 @@ TEST(ControlledPush, PrefersPassingCandidatesWithCurvatureInReserve) {
   q.believed = PerturbParams(truth, 0.2, q.seed);
   q.believed_uncertainty = 0.2;
   q.task.controller.near_distance_m = 0.04;
+  q.task.contact_smoothing.time_constant_s = 0.0;
   q.plan_saturation_weight = 0.0;
   const ControlledPushResult by_error = RunControlledPush(q);
   EXPECT_FALSE(by_error.declined);
@@ -163,7 +165,8 @@ TEST(ControlledPush, PrefersPassingCandidatesWithCurvatureInReserve) {
 // Bench trial 175 of `oms bench control --object ice-tea --world exact` (±20 % mismatch). Uncorrected, the camera's
 // default calibration error (≈ 4 mm here) is confounded during the push with the pushed face's size error, and the
 // law stops with its estimate near the goal and the box 5.3 mm from it. With the camera calibrated by touch first
-// (the calibration box, its size known) the box is reached.
+// (the calibration box, its size known) the box is reached. Without the contact smoothing of session 17, as found:
+// with it the uncalibrated push also ends 1.3° off and the calibrated one 1.57 mm off (still reached).
 TEST(ControlledPush, ACameraCalibratedByTouchRemovesThePositionBias) {
   const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
   ControlledPushRequest q =
@@ -172,6 +175,7 @@ TEST(ControlledPush, ACameraCalibratedByTouchRemovesThePositionBias) {
   q.seed = 1000178;
   q.believed = PerturbParams(truth, 0.2, q.seed);
   q.believed_uncertainty = 0.2;
+  q.task.contact_smoothing.time_constant_s = 0.0;
   const ControlledPushResult uncalibrated = RunControlledPush(q);
   EXPECT_FALSE(uncalibrated.declined);
   EXPECT_FALSE(uncalibrated.reached);

@@ -136,6 +136,7 @@ struct Feasibility {
   double extra_distance_m = 0.0;    ///< how much farther from the goal (along goal → start) the start would need to be
   control::PushTaskParams task;     ///< the task parameters chosen (face, push angle, homing gain)
   int candidates_tried = 0;
+  double predicted_late_turn_rad = 0.0;  ///< the nominal run's late_turn_rad
 };
 
 struct ControlledPushResult {
@@ -146,11 +147,18 @@ struct ControlledPushResult {
   geometry::Pose2 final_pose;
   double final_error_m = 0.0, final_error_rad = 0.0;
   double duration_s = 0.0;
+  /// the faces of the real object the finger touched (the truth: the face nearest the finger centre in the true
+  /// object's frame, at every step in contact, in any phase)
   int faces_touched = 0;
+  /// … and the faces the task believes it pushed (PushTask::faces_touched, on the believed outline)
+  int faces_touched_estimated = 0;
   double finger_slip_fraction = 0.0;  ///< share of the pushing steps in which the truth's finger slipped
   /// share of the pushing steps in which the law's command was clipped to the motion cone (the push had no
   /// curvature in reserve)
   double cone_limited_fraction = 0.0;
+  /// how far the object turned after it first came within 6 cm of its goal (the truth's yaw, during the push) [rad]:
+  /// a push that leaves a big turn to its last centimetres has little room for what its model does not know
+  double late_turn_rad = 0.0;
   double push_time_s = 0.0;
   int face_choices = 0;  ///< how often the planner re-chose how to push on the face after a disturbance
   /// the turn gain the law had learnt by the end (control::TurnGainEstimator; 1: not adapting or nothing learnt)
