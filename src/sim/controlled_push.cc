@@ -209,7 +209,10 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
         (world.truth().X_WO.translation() - q.goal.translation()).norm() < kLateTurnDistance_m) {
       late_yaw = world.truth().X_WO.theta();
     }
-    if (world.truth().in_contact) {
+    // not while the finger backs off or retreats: a poke may then shove another face onto it
+    const control::TaskPhase phase = task.phase();
+    if (world.truth().in_contact && phase != control::TaskPhase::kBackOff && phase != control::TaskPhase::kRetreat &&
+        phase != control::TaskPhase::kDone) {
       const Eigen::Vector2d p_OF = world.truth().X_WO.TransformToChild(world.finger().p_WF.head<2>());
       const int edge = truth_model.support_O().NearestBoundaryPoint(p_OF).edge;
       true_faces |= 1u << static_cast<unsigned>(edge % 32);

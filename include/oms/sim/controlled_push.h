@@ -148,7 +148,8 @@ struct ControlledPushResult {
   double final_error_m = 0.0, final_error_rad = 0.0;
   double duration_s = 0.0;
   /// the faces of the real object the finger touched (the truth: the face nearest the finger centre in the true
-  /// object's frame, at every step in contact, in any phase)
+  /// object's frame, at every step in contact, except while it backs off or retreats, when a poke may shove another
+  /// face onto it)
   int faces_touched = 0;
   /// … and the faces the task believes it pushed (PushTask::faces_touched, on the believed outline)
   int faces_touched_estimated = 0;
