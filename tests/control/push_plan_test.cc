@@ -57,21 +57,27 @@ TEST(CurvatureCapacity, IsTheTurnOfAPushAlongTheMotionConeEdge) {
   }
 }
 
-// The finger rolls on the face: pushing with a sticking contact in the simulator's own-model world (ellipsoid
-// truth, a disc finger), the contact moves along t = ẑ × n by ρ Δθ, the law PlanPath predicts the goal contact
-// with. An independent check of the planning model against the truth's contact.
-TEST(RollingContact, MovesTheContactByTheFingerRadiusTimesTheTurn) {
+// The ice-tea box in the own-model world (ellipsoid truth) with a finger of radius rho behind its −x face (inward
+// normal +x), 15 mm off its centre towards +y: a straight push along +x turns the box.
+sim::Scenario OffCentrePushOnTheIceTeaBox(double rho) {
   sim::Scenario s;
   s.object = *models::FindCatalogObject("ice-tea");
   s.truth = sim::TruthKind::kEllipsoid;
   s.initial_pose = Pose2(0.8, -0.2, 0.0);
-  const double rho = 0.01;
   s.finger.radius_m = rho;
   s.finger_height_m = 0.03;
   s.duration_s = 10.0;
-  // the −x face (inward normal +x), 15 mm off its centre towards +y: a straight push along +x turns the box
   const double half = 0.045;
   s.finger_start_W = Eigen::Vector2d(0.8 - half - rho - 0.002, -0.2 + 0.015);
+  return s;
+}
+
+// The finger rolls on the face: pushing with a sticking contact in the simulator's own-model world (ellipsoid
+// truth, a disc finger), the contact moves along t = ẑ × n by ρ Δθ, the law PlanPath predicts the goal contact
+// with. An independent check of the planning model against the truth's contact.
+TEST(RollingContact, MovesTheContactByTheFingerRadiusTimesTheTurn) {
+  const double rho = 0.01;
+  const sim::Scenario s = OffCentrePushOnTheIceTeaBox(rho);
   sim::World world(s);
   const auto contact_u = [&] {
     const Eigen::Vector2d p_OF = world.truth().X_WO.TransformToChild(world.finger().p_WF.head<2>());
@@ -94,16 +100,8 @@ TEST(RollingContact, MovesTheContactByTheFingerRadiusTimesTheTurn) {
 // 0.3°, correlated over 0.2 s) its error along the face is under 0.3 of the raw one's; a 5 mm jump of the finger
 // along the face (a slip) restarts it on the measurement; NaN input hands the measurement through.
 TEST(ContactSmoother, FollowsTheRollAndAveragesTheEstimatesErrorAlongTheFace) {
-  sim::Scenario s;
-  s.object = *models::FindCatalogObject("ice-tea");
-  s.truth = sim::TruthKind::kEllipsoid;
-  s.initial_pose = Pose2(0.8, -0.2, 0.0);
   const double rho = 0.01;
-  s.finger.radius_m = rho;
-  s.finger_height_m = 0.03;
-  s.duration_s = 10.0;
-  const double half = 0.045;
-  s.finger_start_W = Eigen::Vector2d(0.8 - half - rho - 0.002, -0.2 + 0.015);
+  const sim::Scenario s = OffCentrePushOnTheIceTeaBox(rho);
   sim::World world(s);
   const models::BoxModel model(s.object);
   const geometry::Polygon& outline = model.support_O();
