@@ -17,11 +17,6 @@ namespace {
 
 using internal::Str;
 
-// the contact of a finger centred at p_O: on face `edge` if given (>= 0), else on the nearest edge
-geometry::BoundaryPoint ContactOn(const geometry::Polygon& outline, const Eigen::Vector2d& p_O, int edge) {
-  return edge >= 0 ? outline.NearestPointOnEdge(p_O, edge) : outline.NearestBoundaryPoint(p_O);
-}
-
 Eigen::Vector2d Perp(const Eigen::Vector2d& v) { return {-v.y(), v.x()}; }
 
 void Require(bool ok, const char* field, double v, const char* rule) {
@@ -241,7 +236,7 @@ double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) 
 }
 
 double PushController::ModelTurnRate(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& v_O, int edge) const {
-  const geometry::BoundaryPoint bp = ContactOn(model_.support_O(), p_OC, edge);
+  const geometry::BoundaryPoint bp = model_.support_O().ContactPoint(p_OC, edge);
   const double r = bp.point.norm();
   if (!(r > 1e-9)) return 0.0;
   const Eigen::Vector2d h = -bp.point / r;
@@ -249,7 +244,7 @@ double PushController::ModelTurnRate(const Eigen::Vector2d& p_OC, const Eigen::V
 }
 
 double PushController::ModelPointDistance(const Eigen::Vector2d& p_OC, double* h_angle_rad, int edge) const {
-  const geometry::BoundaryPoint bp = ContactOn(model_.support_O(), p_OC, edge);
+  const geometry::BoundaryPoint bp = model_.support_O().ContactPoint(p_OC, edge);
   const double r = bp.point.norm();
   if (h_angle_rad != nullptr) *h_angle_rad = std::atan2(-bp.point.y(), -bp.point.x());
   return r > 1e-9 ? C2OfEdge(bp.edge) / r : 0.0;
@@ -414,7 +409,7 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   const geometry::Polygon& outline = model_.support_O();
   // the contact: the point of the pushed face (or of the outline) nearest the finger centre
   const Eigen::Vector2d p_OF = X_WO.TransformToChild(p_WF);
-  const geometry::BoundaryPoint bp = ContactOn(outline, p_OF, contact_edge);
+  const geometry::BoundaryPoint bp = outline.ContactPoint(p_OF, contact_edge);
   const double gap = (bp.inside ? -bp.distance : bp.distance) - finger_radius_m - face_offset_m;
   const Eigen::Vector2d e_W = X_WO.translation() - X_WG.translation();
   out.position_error_m = e_W.norm();

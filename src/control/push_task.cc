@@ -40,8 +40,7 @@ void PoseTracker::Propagate(double t_s, const Eigen::Vector2d& p_WF, const Eigen
   if (!initialized_) return;
   if (touching && p_WF.allFinite() && v_WF.allFinite()) {
     const Eigen::Vector2d p_OF = X_.TransformToChild(p_WF);
-    const geometry::BoundaryPoint bp = face_edge >= 0 ? model_.support_O().NearestPointOnEdge(p_OF, face_edge)
-                                                      : model_.support_O().NearestBoundaryPoint(p_OF);
+    const geometry::BoundaryPoint bp = model_.support_O().ContactPoint(p_OF, face_edge);
     // the finger centre's signed distance from the believed outline; inside it is possible when the real box is
     // smaller than believed
     const double sd = bp.inside ? -bp.distance : bp.distance;
@@ -204,8 +203,7 @@ Eigen::Vector2d ContactSmoother::Update(double t_s, const geometry::Pose2& X_WO,
     return p_WF;
   }
   const Eigen::Vector2d p_OF = X_WO.TransformToChild(p_WF);
-  const geometry::BoundaryPoint bp =
-      edge >= 0 ? outline.NearestPointOnEdge(p_OF, edge) : outline.NearestBoundaryPoint(p_OF);
+  const geometry::BoundaryPoint bp = outline.ContactPoint(p_OF, edge);
   const Eigen::Vector2d t_O(-bp.normal.y(), bp.normal.x());  // ẑ × n, n the outward normal
   if (valid_ && bp.edge == edge_) {
     // the roll: a sphere at rest in W, seen from an object that turned by Δθ, moves by −ρ Δθ along t

@@ -61,7 +61,7 @@ Touch FindTouch(const geometry::Polygon& outline_O, const Vec3& pose, const Eige
   const geometry::Pose2 X(pose.x(), pose.y(), pose.z());
   const Eigen::Vector2d p_OF = X.TransformToChild(p_WF);
   Touch t;
-  t.bp = edge >= 0 ? outline_O.NearestPointOnEdge(p_OF, edge) : outline_O.NearestBoundaryPoint(p_OF);
+  t.bp = outline_O.ContactPoint(p_OF, edge);
   t.signed_distance = t.bp.inside ? -t.bp.distance : t.bp.distance;
   return t;
 }

@@ -9,8 +9,7 @@ bool PredictPushTwist(const geometry::Polygon& outline_O, const mechanics::Plana
                       double face_offset_m, const FingerInput& in, Eigen::Vector3d& V_WO_O) {
   if (!in.touching) return false;
   const Eigen::Vector2d p_OF = X_WO.TransformToChild(in.p_WF);
-  const geometry::BoundaryPoint bp =
-      in.face_edge >= 0 ? outline_O.NearestPointOnEdge(p_OF, in.face_edge) : outline_O.NearestBoundaryPoint(p_OF);
+  const geometry::BoundaryPoint bp = outline_O.ContactPoint(p_OF, in.face_edge);
   const double signed_distance = bp.inside ? -bp.distance : bp.distance;
   if (std::abs(signed_distance - in.radius_m - face_offset_m) > test.touch_window_m) return false;
   const Eigen::Vector2d n_in = -bp.normal;

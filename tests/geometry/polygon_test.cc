@@ -179,6 +179,11 @@ TEST(Polygon, NearestPointOnEdge) {
   EXPECT_NEAR(b.normal.x(), 1.0, 1e-15);
   EXPECT_FALSE(b.inside);
   EXPECT_EQ(r.NearestPointOnEdge(q, -3).edge, 1);
+  // ContactPoint: the given face, or without one (−1) the nearest edge
+  EXPECT_EQ(r.ContactPoint(q, 1).edge, 1);
+  EXPECT_NEAR(r.ContactPoint(q, 1).distance, 0.26, 1e-15);
+  EXPECT_EQ(r.ContactPoint(q, -1).edge, 2);
+  EXPECT_NEAR(r.ContactPoint(q, -1).distance, 0.25, 1e-15);
   const Polygon n = Notch();
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> ux(-1.0, 4.0), uy(-1.0, 3.0);

@@ -61,6 +61,10 @@ class Polygon {
   /// nearer (a believed outline larger than the real one puts the finger inside it, and near a corner the nearest
   /// edge is then the neighbouring face).
   BoundaryPoint NearestPointOnEdge(const Eigen::Vector2d& p, int edge) const;
+  /// The contact of a query with a known face: NearestPointOnEdge(p, edge) for edge >= 0, else NearestBoundaryPoint.
+  BoundaryPoint ContactPoint(const Eigen::Vector2d& p, int edge) const {
+    return edge >= 0 ? NearestPointOnEdge(p, edge) : NearestBoundaryPoint(p);
+  }
   /// First boundary crossing of the ray origin + t·dir, t ≥ 0 (dir need not be unit; t is returned for the unit
   /// direction). Edges are tested by the signs of 2D Plücker side products (the seed's Plücker test reduced to
   /// the plane). From inside the polygon this is the exit point. Empty if the ray misses.
