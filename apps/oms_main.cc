@@ -708,7 +708,9 @@ json CameraCalibrationJson(const CameraCalibrationChoice& c) {
 oms::control::TurnModel ParseTurnModel(const std::string& name) {
   if (name == "ellipsoid") return oms::control::TurnModel::kEllipsoid;
   if (name == "cone-edge") return oms::control::TurnModel::kConeEdgeFit;
-  throw std::invalid_argument("--turn-model must be ellipsoid or cone-edge, got '" + name + "'");
+  if (name == "exact-local") return oms::control::TurnModel::kExactLocal;
+  throw std::invalid_argument("--turn-model must be ellipsoid, cone-edge or exact-local, got '" + name +
+                              "'");
 }
 
 // --turn-gain: learn (the law adapts its turn gain to the camera during the push) or fixed (the model's)
@@ -1324,7 +1326,7 @@ int main(int argc, char** argv) {
   push->add_option("--turn-model", push_turn_model,
                    "with --from/--to: what the law turns the box by: ellipsoid (the model's one c, default) or "
                    "cone-edge (per face, the c that matches the exact surface's turn at the finger cone's edge)")
-      ->check(CLI::IsMember({"ellipsoid", "cone-edge"}));
+      ->check(CLI::IsMember({"ellipsoid", "cone-edge", "exact-local"}));
   std::string push_turn_gain = "learn";
   push->add_option("--turn-gain", push_turn_gain,
                    "with --from/--to: learn (the law learns how fast the box really turns from the camera during the "
@@ -1406,7 +1408,7 @@ int main(int argc, char** argv) {
   bench->add_option("--turn-model", bench_turn_model,
                     "control: what the law turns the box by: ellipsoid (the model's one c, default) or cone-edge (per "
                     "face, the c that matches the exact surface's turn at the finger cone's edge; docs/control.md)")
-      ->check(CLI::IsMember({"ellipsoid", "cone-edge"}));
+      ->check(CLI::IsMember({"ellipsoid", "cone-edge", "exact-local"}));
   std::string bench_turn_gain = "learn";
   bench->add_option("--turn-gain", bench_turn_gain,
                     "control: learn (the law learns the box's turn gain from the camera during the push, default) or "

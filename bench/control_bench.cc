@@ -10,11 +10,13 @@ namespace {
 
 using oms::geometry::Pose2;
 
-// state.range(0): 0 the ellipsoid law (the default), 1 the law on the per-face cone-edge fit (--turn-model cone-edge)
+// state.range(0): 0 the ellipsoid law (the default), 1 the law on the per-face cone-edge fit (--turn-model cone-edge),
+// 2 the law on the exact surface's local table (--turn-model exact-local)
 void BM_ControlStep(benchmark::State& state) {
   const oms::models::BoxModel model(*oms::models::FindCatalogObject("ice-tea"));
   oms::control::PushControllerParams params;
   if (state.range(0) == 1) params.turn_model = oms::control::TurnModel::kConeEdgeFit;
+  if (state.range(0) == 2) params.turn_model = oms::control::TurnModel::kExactLocal;
   const oms::control::PushController controller(model, params);
   const Pose2 goal(0.7, -0.12, 0.0);
   // the object part-way to the goal, turned, the finger on its −x face off centre; it creeps each iteration so the
@@ -29,7 +31,7 @@ void BM_ControlStep(benchmark::State& state) {
     benchmark::DoNotOptimize(checksum);
   }
 }
-BENCHMARK(BM_ControlStep)->Arg(0)->Arg(1);
+BENCHMARK(BM_ControlStep)->Arg(0)->Arg(1)->Arg(2);
 
 // Building the controller: with the cone-edge turn model (state.range(0) = 1) it integrates the believed support
 // (32 × 32) and solves the exact turn at both cone edges of every face; the planner builds one per simulated push
@@ -37,12 +39,13 @@ void BM_ControllerConstruction(benchmark::State& state) {
   const oms::models::BoxModel model(*oms::models::FindCatalogObject("cereal"));
   oms::control::PushControllerParams params;
   if (state.range(0) == 1) params.turn_model = oms::control::TurnModel::kConeEdgeFit;
+  if (state.range(0) == 2) params.turn_model = oms::control::TurnModel::kExactLocal;  // builds its table
   for (auto _ : state) {
     const oms::control::PushController controller(model, params);
     benchmark::DoNotOptimize(controller.face_c2().data());
   }
 }
-BENCHMARK(BM_ControllerConstruction)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControllerConstruction)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_TrackerPropagate(benchmark::State& state) {
   const oms::models::BoxModel model(*oms::models::FindCatalogObject("ice-tea"));

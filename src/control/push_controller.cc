@@ -30,20 +30,25 @@ struct LateralInterval {
   bool plus_is_hi = true;
 };
 
-LateralInterval CalcLateralInterval(const mechanics::MotionCone& cone, const Eigen::Vector2d& h) {
+// the interval from the lateral ratios of the cone's − and + edges
+LateralInterval FromEdgeRatios(double s_minus, double s_plus) {
+  // the + edge lies counter-clockwise of the − edge (t = ẑ × n), so it bounds s from above when both cross
+  LateralInterval out;
+  out.plus_is_hi = s_plus >= s_minus;
+  out.lo = std::min(s_plus, s_minus);
+  out.hi = std::max(s_plus, s_minus);
+  return out;
+}
+
+// the lateral ratios of a motion cone's − and + edges along h (±1e9: that edge never crosses the forward line)
+void CalcEdgeRatios(const mechanics::MotionCone& cone, const Eigen::Vector2d& h, double& s_minus, double& s_plus) {
   const Eigen::Vector2d hp = Perp(h);
   const auto crossing = [&](const Eigen::Vector2d& e, double open) {
     const double eh = e.dot(h);
     return eh > 1e-12 * e.norm() ? e.dot(hp) / eh : open;
   };
-  // the + edge lies counter-clockwise of the − edge (t = ẑ × n), so it bounds s from above when both cross
-  LateralInterval out;
-  const double s_plus = crossing(cone.edge_plus(), 1e9);
-  const double s_minus = crossing(cone.edge_minus(), -1e9);
-  out.plus_is_hi = s_plus >= s_minus;
-  out.lo = std::min(s_plus, s_minus);
-  out.hi = std::max(s_plus, s_minus);
-  return out;
+  s_plus = crossing(cone.edge_plus(), 1e9);
+  s_minus = crossing(cone.edge_minus(), -1e9);
 }
 
 }  // namespace
@@ -125,6 +130,7 @@ const char* ToString(TurnModel model) {
   switch (model) {
     case TurnModel::kEllipsoid: return "ellipsoid";
     case TurnModel::kConeEdgeFit: return "cone-edge";
+    case TurnModel::kExactLocal: return "exact-local";
   }
   return "?";
 }
@@ -135,14 +141,158 @@ double ConeFriction(const models::BoxModel& model, const PushControllerParams& p
          (mu.mu_kinetic + params.cone_static_share * std::max(0.0, mu.mu_static - mu.mu_kinetic));
 }
 
-std::vector<double> CalcTurnModelFaceC2(const models::BoxModel& model, const PushControllerParams& params) {
-  if (params.turn_model == TurnModel::kEllipsoid) return {};
+namespace {
+// the believed support's pressure: uniform, or linear about O when the centre of mass is off the centre
+mechanics::PressureDistribution BelievedPressure(const models::BoxModel& model) {
   const models::BoxParams& p = model.params();
   constexpr int kCells = 32;
-  const mechanics::PressureDistribution pressure =
-      p.com_offset_m.head<2>().isZero()
-          ? mechanics::PressureDistribution::Uniform(model.support_O(), p.weight_N(), kCells)
-          : mechanics::PressureDistribution::Linear(model.support_O(), Eigen::Vector2d::Zero(), p.weight_N(), kCells);
+  return p.com_offset_m.head<2>().isZero()
+             ? mechanics::PressureDistribution::Uniform(model.support_O(), p.weight_N(), kCells)
+             : mechanics::PressureDistribution::Linear(model.support_O(), Eigen::Vector2d::Zero(), p.weight_N(), kCells);
+}
+}  // namespace
+
+ExactTurningTable::ExactTurningTable(const models::BoxModel& model, double mu) : outline_(model.support_O()) {
+  if (!(std::isfinite(mu) && mu > 0.0)) throw std::invalid_argument("ExactTurningTable: μ must be finite and > 0, got " + Str(mu));
+  const mechanics::PressureDistribution pressure = BelievedPressure(model);
+  const mechanics::ExactLimitSurface exact(pressure, std::max(model.params().mu_table.mu_kinetic, 1e-3));
+  J_ = model.CalcPressureSecondMoment();
+  rows_.resize(static_cast<std::size_t>(outline_.size() * kOffsets));
+  for (int e = 0; e < outline_.size(); ++e) {
+    const Eigen::Vector2d a = outline_.vertex(e), b = outline_.vertex(e + 1);
+    const double length = (b - a).norm();
+    if (!(length > 0.0)) continue;
+    const Eigen::Vector2d t = (b - a) / length;
+    const Eigen::Vector2d n(-t.y(), t.x());  // inward (counter-clockwise outline)
+    const Eigen::Vector2d t_slip = Perp(n);   // the + slip direction ẑ × n
+    for (int j = 0; j < kOffsets; ++j) {
+      Row& row = rows_[static_cast<std::size_t>(e * kOffsets + j)];
+      const Eigen::Vector2d p_OC = a + OffsetOfRow(e, j) * t;
+      const double r = p_OC.norm();
+      if (!(r > 1e-6)) continue;
+      const Eigen::Vector2d h = -p_OC / r, h_perp = Perp(h);
+      std::array<std::pair<double, double>, kForces + 1> samples{};
+      int n_samples = 0;
+      bool have_minus = false;
+      const double c2_translation = h.dot(J_ * h);
+      samples[static_cast<std::size_t>(n_samples++)] = {0.0, 1.0};
+      for (int k = 0; k < kForces; ++k) {
+        const double share = -1.0 + 2.0 * k / (kForces - 1);
+        const Eigen::Vector2d F = n + share * mu * t_slip;
+        mechanics::ContactTurning turning;
+        try {
+          turning = mechanics::CompareTurningAtContact(exact, model.limit_surface(), p_OC, n, F);
+        } catch (const std::invalid_argument&) {
+          continue;  // the ellipse's start does not advance the contact (near a corner): no sample
+        }
+        if (!turning.converged) continue;
+        const Eigen::Vector2d v_C = n + turning.lateral_exact * t_slip;
+        const double v_f = v_C.dot(h);
+        if (!(v_f > 1e-9)) continue;
+        const double ratio = v_C.dot(h_perp) / v_f, kappa = turning.turn_exact_per_m / v_f;
+        if (!have_minus) row.s_minus = ratio;  // the cone's edges: the first and the last force solved
+        have_minus = true;
+        row.s_plus = ratio;
+        // near s = 0 the ratio of two small numbers: the pure push's second moment is the sample there
+        if (std::abs(ratio) < 0.02 || !(std::abs(kappa) > 1e-9)) continue;
+        const double c2 = -r * ratio / kappa - r * r;
+        if (c2 > 0.0 && std::isfinite(c2)) samples[static_cast<std::size_t>(n_samples++)] = {ratio, c2 / c2_translation};
+      }
+      std::sort(samples.begin(), samples.begin() + n_samples);
+      row.n = n_samples;
+      for (int k = 0; k < n_samples; ++k) {
+        row.s[static_cast<std::size_t>(k)] = samples[static_cast<std::size_t>(k)].first;
+        row.c2[static_cast<std::size_t>(k)] = samples[static_cast<std::size_t>(k)].second;
+      }
+    }
+  }
+}
+
+// The rows of a face are spaced evenly in the angle ψ of the line from O to the contact against the face normal,
+// u = u_foot + d tan ψ along the face (d: O's distance from the face's line, u_foot: its foot): the turning changes
+// fastest near the foot of O, where h turns quickest along the face
+ExactTurningTable::FaceAngles ExactTurningTable::Angles(int edge) const {
+  const Eigen::Vector2d a = outline_.vertex(edge), b = outline_.vertex(edge + 1);
+  FaceAngles f;
+  f.length = (b - a).norm();
+  if (!(f.length > 0.0)) return f;
+  const Eigen::Vector2d t = (b - a) / f.length;
+  f.u_foot = -a.dot(t);
+  f.d = std::abs(a.x() * t.y() - a.y() * t.x());
+  if (f.d > 1e-9) {
+    f.psi_a = std::atan2(-f.u_foot, f.d);
+    f.psi_b = std::atan2(f.length - f.u_foot, f.d);
+  }
+  return f;
+}
+
+double ExactTurningTable::OffsetOfRow(int edge, int j) const {
+  const FaceAngles f = Angles(edge);
+  const double x = static_cast<double>(j) / (kOffsets - 1);
+  if (!(f.d > 1e-9)) return f.length * x;  // a face whose line passes through O: evenly along it
+  return std::clamp(f.u_foot + f.d * std::tan(f.psi_a + x * (f.psi_b - f.psi_a)), 0.0, f.length);
+}
+
+void ExactTurningTable::Bracket(int edge, const Eigen::Vector2d& p_OC, int& j, double& w) const {
+  const FaceAngles f = Angles(edge);
+  const Eigen::Vector2d a = outline_.vertex(edge), b = outline_.vertex(edge + 1);
+  const double u = f.length > 0.0 ? std::clamp((p_OC - a).dot(b - a) / f.length, 0.0, f.length) : 0.0;
+  double x = f.length > 0.0 ? u / f.length : 0.0;
+  if (f.d > 1e-9 && f.psi_b > f.psi_a) x = (std::atan2(u - f.u_foot, f.d) - f.psi_a) / (f.psi_b - f.psi_a);
+  x = std::clamp(x, 0.0, 1.0) * (kOffsets - 1);
+  j = std::min(static_cast<int>(x), kOffsets - 2);
+  w = x - j;
+}
+
+double ExactTurningTable::Lookup(const Row& row, double s) {
+  if (row.n == 0) return std::numeric_limits<double>::quiet_NaN();
+  if (s <= row.s[0]) return row.c2[0];
+  for (int k = 1; k < row.n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (s <= row.s[i]) {
+      const double w = (s - row.s[i - 1]) / (row.s[i] - row.s[i - 1]);
+      return row.c2[i - 1] + w * (row.c2[i] - row.c2[i - 1]);
+    }
+  }
+  return row.c2[static_cast<std::size_t>(row.n - 1)];
+}
+
+double ExactTurningTable::C2(int edge, const Eigen::Vector2d& p_OC, double s) const {
+  if (edge < 0 || edge >= outline_.size()) return std::numeric_limits<double>::quiet_NaN();
+  int j = 0;
+  double w = 0.0;
+  Bracket(edge, p_OC, j, w);
+  // the rows hold c²/hᵀJh, which varies slowly along the face; hᵀJh itself is taken at p_OC
+  const double r2 = p_OC.squaredNorm();
+  if (!(r2 > 1e-18)) return std::numeric_limits<double>::quiet_NaN();
+  const double c2_translation = p_OC.dot(J_ * p_OC) / r2;
+  // the same place in the cone on both rows: τ = 0 at its − edge, 1 at its + edge (the rows' ranges of s differ
+  // widely near the foot of O)
+  const Row& r0 = rows_[static_cast<std::size_t>(edge * kOffsets + j)];
+  const Row& r1 = rows_[static_cast<std::size_t>(edge * kOffsets + j + 1)];
+  const double s_minus = r0.s_minus + w * (r1.s_minus - r0.s_minus), s_plus = r0.s_plus + w * (r1.s_plus - r0.s_plus);
+  const double tau = std::abs(s_plus - s_minus) > 1e-9 ? (s - s_minus) / (s_plus - s_minus) : 0.5;
+  const double c0 = Lookup(r0, r0.s_minus + tau * (r0.s_plus - r0.s_minus));
+  const double c1 = Lookup(r1, r1.s_minus + tau * (r1.s_plus - r1.s_minus));
+  if (!std::isfinite(c0)) return c2_translation * c1;
+  if (!std::isfinite(c1)) return c2_translation * c0;
+  return c2_translation * (c0 + w * (c1 - c0));
+}
+
+void ExactTurningTable::ConeRatios(int edge, const Eigen::Vector2d& p_OC, double& s_minus, double& s_plus) const {
+  int j = 0;
+  double w = 0.0;
+  Bracket(edge, p_OC, j, w);
+  const Row& r0 = rows_[static_cast<std::size_t>(edge * kOffsets + j)];
+  const Row& r1 = rows_[static_cast<std::size_t>(edge * kOffsets + j + 1)];
+  s_minus = r0.s_minus + w * (r1.s_minus - r0.s_minus);
+  s_plus = r0.s_plus + w * (r1.s_plus - r0.s_plus);
+}
+
+std::vector<double> CalcTurnModelFaceC2(const models::BoxModel& model, const PushControllerParams& params) {
+  if (params.turn_model != TurnModel::kConeEdgeFit) return {};
+  const models::BoxParams& p = model.params();
+  const mechanics::PressureDistribution pressure = BelievedPressure(model);
   // the twist's direction does not depend on a uniform table friction: any μ > 0 integrates the same surface shape
   const mechanics::ExactLimitSurface exact(pressure, std::max(p.mu_table.mu_kinetic, 1e-3));
   const double mu = ConeFriction(model, params);
@@ -200,15 +350,32 @@ PushController::PushController(const models::BoxModel& model, const PushControll
       c2_(model.sliding().c() * model.sliding().c()),
       mu_eff_(ConeFriction(model, params)) {
   params_.Validate();
-  c2_face_ = CalcTurnModelFaceC2(model, params_);
+  if (params_.turn_model == TurnModel::kExactLocal) {
+    table_ = params_.turning_table ? params_.turning_table : std::make_shared<const ExactTurningTable>(model, mu_eff_);
+  } else {
+    c2_face_ = CalcTurnModelFaceC2(model, params_);
+  }
 }
 
 mechanics::MotionCone PushController::ConeAt(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in,
                                              int edge) const {
   if (c2_face_.empty()) return model_.sliding().CalcMotionCone(p_OC, n_in, mu_eff_);
   // the cone of that face's ellipsoid: B = 2(c² I + r⊥ r⊥ᵀ) depends on f_max and m_max through c only
-  const mechanics::PlanarSlidingModel face(1.0, std::sqrt(C2OfEdge(edge)));
+  const mechanics::PlanarSlidingModel face(1.0, std::sqrt(C2At(edge, p_OC)));
   return face.CalcMotionCone(p_OC, n_in, mu_eff_);
+}
+
+void PushController::ConeEdgeRatios(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in, int edge,
+                                    double& s_minus, double& s_plus) const {
+  if (table_ && edge >= 0) {
+    table_->ConeRatios(edge, p_OC, s_minus, s_plus);  // the exact surface's cone, solved at its two edges
+    return;
+  }
+  CalcEdgeRatios(ConeAt(p_OC, n_in, edge), -p_OC / std::max(p_OC.norm(), 1e-12), s_minus, s_plus);
+}
+
+double PushController::SideCurvature(int edge, const Eigen::Vector2d& p_OC, double s) const {
+  return turn_gain_ * ModelL2(C2At(edge, p_OC, s), p_OC.norm()) * std::abs(s);
 }
 
 double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
@@ -217,10 +384,12 @@ double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
   // per unit forward speed, the lateral interval the cone allows; the smaller side bounds the symmetric capacity
   const Eigen::Vector2d h = -p_OC / r;
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
-  const mechanics::MotionCone cone = ConeAt(p_OC, -bp.normal, bp.edge);
-  const LateralInterval s = CalcLateralInterval(cone, h);
-  const double s_sym = std::max(0.0, std::min(-s.lo, s.hi));
-  return turn_gain_ * ModelL2(bp.edge, r) * s_sym;
+  (void)h;
+  double s_minus = 0.0, s_plus = 0.0;
+  ConeEdgeRatios(p_OC, -bp.normal, bp.edge, s_minus, s_plus);
+  const LateralInterval s = FromEdgeRatios(s_minus, s_plus);
+  if (!(s.lo < 0.0 && s.hi > 0.0)) return 0.0;
+  return std::min(SideCurvature(bp.edge, p_OC, s.lo), SideCurvature(bp.edge, p_OC, s.hi));
 }
 
 double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) const {
@@ -228,11 +397,13 @@ double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) 
   if (!(r > 1e-9)) return 0.0;
   const Eigen::Vector2d h = -p_OC / r;
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
-  const mechanics::MotionCone cone = ConeAt(p_OC, -bp.normal, bp.edge);
-  const LateralInterval s = CalcLateralInterval(cone, h);
-  const double l2 = turn_gain_ * ModelL2(bp.edge, r);
+  (void)h;
+  double s_minus = 0.0, s_plus = 0.0;
+  ConeEdgeRatios(p_OC, -bp.normal, bp.edge, s_minus, s_plus);
+  const LateralInterval s = FromEdgeRatios(s_minus, s_plus);
   // ω = −l₂ v_l: a left turn (κ > 0) needs s < 0, a right one s > 0
-  return std::max(0.0, turn > 0 ? -l2 * s.lo : l2 * s.hi);
+  if (turn > 0) return s.lo < 0.0 ? SideCurvature(bp.edge, p_OC, s.lo) : 0.0;
+  return s.hi > 0.0 ? SideCurvature(bp.edge, p_OC, s.hi) : 0.0;
 }
 
 double PushController::ModelTurnRate(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& v_O, int edge) const {
@@ -240,14 +411,15 @@ double PushController::ModelTurnRate(const Eigen::Vector2d& p_OC, const Eigen::V
   const double r = bp.point.norm();
   if (!(r > 1e-9)) return 0.0;
   const Eigen::Vector2d h = -bp.point / r;
-  return -ModelL2(bp.edge, r) * v_O.dot(Perp(h));
+  const double v_f = v_O.dot(h), v_l = v_O.dot(Perp(h));
+  return -ModelL2(C2At(bp.edge, bp.point, v_f > 1e-9 ? v_l / v_f : 0.0), r) * v_l;
 }
 
 double PushController::ModelPointDistance(const Eigen::Vector2d& p_OC, double* h_angle_rad, int edge) const {
   const geometry::BoundaryPoint bp = model_.support_O().ContactPoint(p_OC, edge);
   const double r = bp.point.norm();
   if (h_angle_rad != nullptr) *h_angle_rad = std::atan2(-bp.point.y(), -bp.point.x());
-  return r > 1e-9 ? C2OfEdge(bp.edge) / r : 0.0;
+  return r > 1e-9 ? C2At(bp.edge, bp.point) / r : 0.0;
 }
 
 void PushController::set_point_gain(double gain) {
@@ -299,7 +471,7 @@ PushPlan PushController::PlanPath(const geometry::Pose2& X_WO, const Eigen::Vect
   const double r = p_OC_end.norm();
   const Eigen::Vector2d h_O = -p_OC_end / r;
   plan.h_angle_rad = std::atan2(h_O.y(), h_O.x());
-  plan.p_OP0 = SteeredPointDistance(bp.edge, r) * h_O;  // the contact rolls along its face: the same face
+  plan.p_OP0 = SteeredPointDistance(C2At(bp.edge, p_OC_end), r) * h_O;  // the contact rolls along its face: the same face
   plan.curvature_max = MaxCurvature(p_OC);
   if (!(std::max(CurvatureCapacity(p_OC, 1), CurvatureCapacity(p_OC, -1)) > 1e-6)) return plan;
   // from the nonholonomic point of the contact now (the point the law steers) to the goal of the point of the
@@ -307,7 +479,7 @@ PushPlan PushController::PlanPath(const geometry::Pose2& X_WO, const Eigen::Vect
   const double r_now = p_OC.norm();
   const Eigen::Vector2d h_now = -p_OC / r_now;
   PathPose start, goal;
-  start.p = X_WO * (SteeredPointDistance(bp.edge, r_now) * h_now);
+  start.p = X_WO * (SteeredPointDistance(C2At(bp.edge, p_OC), r_now) * h_now);
   start.psi = X_WO.theta() + std::atan2(h_now.y(), h_now.x());
   goal.p = X_WG * plan.p_OP0;
   goal.psi = X_WG.theta() + plan.h_angle_rad;
@@ -422,10 +594,11 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   const Eigen::Vector2d n_in = -bp.normal;
   const double r = std::max(p_OC.norm(), 1e-6);
   const Eigen::Vector2d h_O = -p_OC / r;
-  const double l2 = turn_gain_ * ModelL2(bp.edge, r);  // the learnt turn gain scales the model's l₂
+  const double c2 = C2At(bp.edge, p_OC);
+  const double l2 = turn_gain_ * ModelL2(c2, r);  // the learnt turn gain scales the model's l₂
 
   // the nonholonomic point P = O + (c²/r) h and its goal; the unicycle frame of the goal: x along ψ_g
-  const Eigen::Vector2d p_OP = SteeredPointDistance(bp.edge, r) * h_O;  // the learnt point gain moves it along h
+  const Eigen::Vector2d p_OP = SteeredPointDistance(c2, r) * h_O;  // the learnt point gain moves it along h
   const Eigen::Vector2d P_W = X_WO * p_OP;
   const Eigen::Vector2d P_goal_W = X_WG * p_OP;
   const double h_angle = std::atan2(h_O.y(), h_O.x());
@@ -469,9 +642,13 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
 
   // the cone at this contact: lateral speeds per unit forward speed it allows, shrunk near a face end on the side
   // the finger would slip towards
-  const mechanics::MotionCone cone = ConeAt(p_OC, n_in, bp.edge);
-  LateralInterval s = CalcLateralInterval(cone, h_O);
-  const double kappa_max = l2 * std::max(1e-3, std::min(-s.lo, s.hi));
+  double s_minus = 0.0, s_plus = 0.0;
+  ConeEdgeRatios(p_OC, n_in, bp.edge, s_minus, s_plus);
+  LateralInterval s = FromEdgeRatios(s_minus, s_plus);
+  const double kappa_max =
+      std::max(1e-3 * l2, s.lo < 0.0 && s.hi > 0.0
+                              ? std::min(SideCurvature(bp.edge, p_OC, s.lo), SideCurvature(bp.edge, p_OC, s.hi))
+                              : 0.0);
   if (params_.corner_margin_m > 0.0) {
     const Eigen::Vector2d a = outline.vertex(bp.edge), b = outline.vertex(bp.edge + 1);
     const Eigen::Vector2d t = Perp(n_in);  // the + slip direction
@@ -537,7 +714,11 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   }
 
   // lateral speed from ω = −l₂ v_l (eq. 5.6), then into the cone
-  const double s_cmd = -curvature / l2;
+  double s_cmd = -curvature / l2;
+  if (table_) {
+    // the exact surface's c² grows with the lateral ratio: s = −κ/l₂(c²(s)), by fixed-point steps from c²(0)
+    for (int i = 0; i < 3; ++i) s_cmd = -curvature / (turn_gain_ * ModelL2(C2At(bp.edge, p_OC, s_cmd), r));
+  }
   const double s_kept = std::clamp(s_cmd, s.lo, s.hi);
   out.cone_limited = s_kept != s_cmd;
   out.v_forward_mps = v_f;

@@ -351,7 +351,10 @@ Scenario MakeControlledScenario(const ControlledPushRequest& q) {
   s.finger_height_m = plan.feasible ? plan.height_m : 0.3 * q.believed.dimensions_m.z();
   s.finger_height_m = std::min(s.finger_height_m, 0.9 * q.truth.dimensions_m.z());
   const control::PushController controller(believed, q.task.controller);
-  if (q.world == TruthKind::kEllipsoid) s.ellipsoid_face_c2_m2 = q.own_model_face_c2_m2;
+  if (q.world == TruthKind::kEllipsoid) {
+    s.ellipsoid_face_c2_m2 = q.own_model_face_c2_m2;
+    s.ellipsoid_turning_table = q.own_model_turning_table;
+  }
   const control::PushingPoint pp =
       q.task.face_edge >= 0 ? control::CalcPushingPointOnFace(believed.support_O(), q.task.face_edge,
                                                               q.task.push_angle_rad, q.task.controller.corner_margin_m)
@@ -449,6 +452,9 @@ ControlledPushRequest Nominal(const ControlledPushRequest& q) {
   nominal.world = TruthKind::kEllipsoid;
   // the law's own surface: one c, or one per face
   nominal.own_model_face_c2_m2 = control::CalcTurnModelFaceC2(models::BoxModel(q.believed), q.task.controller);
+  nominal.own_model_turning_table = q.task.controller.turn_model == control::TurnModel::kExactLocal
+                                        ? q.task.controller.turning_table
+                                        : nullptr;
   nominal.perturbations.clear();
   nominal.faults.clear();
   nominal.arm = false;  // the planner's own model has a free finger
@@ -616,6 +622,14 @@ ControlledPushResult RunControlledPush(const ControlledPushRequest& q, JsonlLog*
                                 internal::Str(q.plan_saturation_weight));
   }
   ControlledPushResult out;
+  if (q.task.controller.turn_model == control::TurnModel::kExactLocal && !q.task.controller.turning_table) {
+    // one table of the believed object for the push and every run of its planner
+    ControlledPushRequest with_table = q;
+    const models::BoxModel believed(q.believed);
+    with_table.task.controller.turning_table = std::make_shared<const control::ExactTurningTable>(
+        believed, control::ConeFriction(believed, q.task.controller));
+    return RunControlledPush(with_table, log);
+  }
   if (q.check_feasibility) {
     out.feasibility = CheckFeasibility(q);
     if (!out.feasibility.feasible) {

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "oms/control/push_controller.h"
+
 namespace oms::sim {
 namespace {
 
@@ -29,7 +31,8 @@ void QuasiStaticOptions::Validate() const {
   if (!std::isfinite(touch_tolerance_m) || touch_tolerance_m < 0) fail("touch_tolerance_m", touch_tolerance_m, ">= 0");
 }
 
-EllipsoidSlidingPhysics::EllipsoidSlidingPhysics(const models::BoxModel& model, const std::vector<double>& face_c2_m2)
+EllipsoidSlidingPhysics::EllipsoidSlidingPhysics(const models::BoxModel& model, const std::vector<double>& face_c2_m2,
+                                                 std::shared_ptr<const control::ExactTurningTable> turning_table)
     : limit_surface_(model.limit_surface()),
       sliding_(model.limit_surface()),
       mu_finger_kinetic_(model.params().mu_finger.mu_kinetic),
@@ -37,7 +40,8 @@ EllipsoidSlidingPhysics::EllipsoidSlidingPhysics(const models::BoxModel& model, 
       static_to_kinetic_(model.params().mu_table.mu_kinetic > 0
                              ? model.params().mu_table.mu_static / model.params().mu_table.mu_kinetic
                              : 1.0),
-      outline_O_(model.support_O()) {
+      outline_O_(model.support_O()),
+      table_(std::move(turning_table)) {
   if (face_c2_m2.empty()) return;
   if (static_cast<int>(face_c2_m2.size()) != outline_O_.size()) {
     throw std::invalid_argument("EllipsoidSlidingPhysics: " + std::to_string(face_c2_m2.size()) +
@@ -60,11 +64,25 @@ ContactSolution EllipsoidSlidingPhysics::Solve(const geometry::Pose2& /*X_WO*/, 
   const mechanics::PlanarSlidingModel& sliding = face >= 0 ? face_sliding_[static_cast<std::size_t>(face)] : sliding_;
   const mechanics::EllipsoidalLimitSurface& limit_surface =
       face >= 0 ? face_limit_surface_[static_cast<std::size_t>(face)] : limit_surface_;
+  // under a turning table: the ellipsoid of the table's c² there, for the finger's lateral ratio along the line
+  // from the contact through O (a sticking finger moves as the contact does)
+  const double r2 = p_OC.squaredNorm();
+  double c2_local = 0.0;
+  if (table_ && r2 > 1e-18) {
+    const Eigen::Vector2d h = -p_OC / std::sqrt(r2);
+    const double v_f = v_F_O.dot(h), v_l = v_F_O.dot(Eigen::Vector2d(-h.y(), h.x()));
+    c2_local = table_->C2(outline_O_.NearestBoundaryPoint(p_OC).edge, p_OC, v_f > 1e-9 ? v_l / v_f : 0.0);
+  }
+  const bool local = std::isfinite(c2_local) && c2_local > 0.0;
+  const double c_local = local ? std::sqrt(c2_local) : 1.0;
+  const mechanics::PlanarSlidingModel local_sliding(limit_surface_.f_max(), c_local * limit_surface_.f_max());
+  const mechanics::EllipsoidalLimitSurface local_limit_surface(limit_surface_.f_max(), c_local * limit_surface_.f_max());
+  const mechanics::PlanarSlidingModel& model = local ? local_sliding : sliding;
   mechanics::PushResult push =
-      sliding.CalcPush(p_OC, n_C_O, v_F_O, finger_slipping_ ? mu_finger_kinetic_ : mu_finger_static_);
+      model.CalcPush(p_OC, n_C_O, v_F_O, finger_slipping_ ? mu_finger_kinetic_ : mu_finger_static_);
   if (!finger_slipping_ && push.mode != mechanics::ContactMode::kSticking &&
       push.mode != mechanics::ContactMode::kSeparating && mu_finger_static_ > mu_finger_kinetic_) {
-    push = sliding.CalcPush(p_OC, n_C_O, v_F_O, mu_finger_kinetic_);
+    push = model.CalcPush(p_OC, n_C_O, v_F_O, mu_finger_kinetic_);
   }
   finger_slipping_ = push.mode != mechanics::ContactMode::kSticking && push.mode != mechanics::ContactMode::kSeparating;
   ContactSolution s;
@@ -73,7 +91,9 @@ ContactSolution EllipsoidSlidingPhysics::Solve(const geometry::Pose2& /*X_WO*/, 
   s.V_WO_O = push.V_WO_O;
   s.v_slip_O = push.v_slip_O;
   // the load on the surface for this twist; its force part is the finger's force (F_O = C F_C)
-  if (push.V_WO_O.vector().squaredNorm() > 0.0) s.F_C_O = limit_surface.CalcWrench(push.V_WO_O).f;
+  if (push.V_WO_O.vector().squaredNorm() > 0.0) {
+    s.F_C_O = (local ? local_limit_surface : limit_surface).CalcWrench(push.V_WO_O).f;
+  }
   s.F_static_C_O = static_to_kinetic_ * s.F_C_O;
   return s;
 }

@@ -12,6 +12,7 @@
 #include "oms/mechanics/motion_cone.h"
 #include "oms/mechanics/pressure_distribution.h"
 #include "oms/models/object_catalog.h"
+#include "oms/sim/quasi_static_truth.h"
 #include "oms/sim/random.h"
 
 namespace oms::control {
@@ -282,6 +283,86 @@ TEST(PushController, TheConeEdgeFitTurnsAsFastAsTheExactSurfaceAtTheConeEdge) {
   const PushPlan plan = fitted.PlanPath(X_WO, Eigen::Vector2d(-hx, 0.0), X_WG);
   ASSERT_TRUE(plan.valid);
   EXPECT_NEAR(plan.p_OP0.x(), fitted.face_c2()[3] / hx, 1e-9);  // edge 3: the −x face (x = −hx)
+}
+
+// TurnModel::kExactLocal (docs/control.md, "Session 18"). Near a translation along h the exact (integrated Coulomb)
+// surface turns the box as the ellipsoid of c² = hᵀ J h does, J the pressure's second moment: checked against the
+// integration for a force 0.01 off the line through O, at the bar's long-face foot (where J gives c = 17 mm and the
+// model's ellipsoid 64 mm), off the foot and on a short face. The table then gives the law the exact surface's turn
+// for random contacts and contact velocities across the cone (interpolated: within 10 %, where the ellipsoid is off
+// by up to 4 times), its capacities at the cone's edges, and the own-model world (EllipsoidSlidingPhysics with the
+// table) turns the box as the law believes.
+TEST(PushController, TheExactLocalModelTurnsTheBoxAsTheExactSurfaceDoes) {
+  const models::BoxModel bar = Elongated();
+  const auto pressure = mechanics::PressureDistribution::Uniform(bar.support_O(), bar.params().weight_N(), 48);
+  const mechanics::ExactLimitSurface exact(pressure, bar.params().mu_table.mu_kinetic);
+  const double hx = 0.12, hy = 0.03;
+  const Eigen::Matrix2d J = bar.CalcPressureSecondMoment();
+  EXPECT_NEAR(J(1, 1), 0.06 * 0.06 / 12.0, 1e-15);
+  for (const Eigen::Vector2d& p_OC : {Eigen::Vector2d(0.0, -hy), Eigen::Vector2d(0.05, -hy), Eigen::Vector2d(-hx, 0.01)}) {
+    const double r = p_OC.norm();
+    const Eigen::Vector2d h = -p_OC / r, n = std::abs(p_OC.y()) == hy ? Eigen::Vector2d(0, 1) : Eigen::Vector2d(1, 0);
+    const mechanics::ContactTurning t = mechanics::CompareTurningAtContact(exact, bar.limit_surface(), p_OC, n, h + 0.01 * Perp(h));
+    ASSERT_TRUE(t.converged);
+    const Eigen::Vector2d v_C = n + t.lateral_exact * Perp(n);
+    const double s = v_C.dot(Perp(h)) / v_C.dot(h), kappa = t.turn_exact_per_m / v_C.dot(h);
+    EXPECT_NEAR(-r * s / kappa - r * r, h.dot(J * h), 0.03 * h.dot(J * h)) << p_OC.transpose();
+  }
+  EXPECT_NEAR(std::sqrt(J(1, 1)), 0.0173, 1e-4);
+  EXPECT_NEAR(bar.limit_surface().c(), 0.0636, 1e-3);
+
+  PushControllerParams params;
+  params.turn_model = TurnModel::kExactLocal;
+  const PushController local(bar, params), ellipsoid(bar, PushControllerParams{});
+  const double mu = ConeFriction(bar, params);
+  const ExactTurningTable table(bar, mu);
+  EXPECT_EQ(table.rows(), 4 * ExactTurningTable::kOffsets);
+  sim::Rng rng(18);
+  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };
+  double worst = 0.0, worst_ellipsoid = 0.0;
+  for (int i = 0; i < 60; ++i) {
+    const bool long_face = i % 2 == 0;
+    const Eigen::Vector2d p_OC = long_face ? Eigen::Vector2d(uniform(-0.9 * hx, 0.9 * hx), -hy)
+                                           : Eigen::Vector2d(-hx, uniform(-0.8 * hy, 0.8 * hy));
+    const Eigen::Vector2d n = long_face ? Eigen::Vector2d(0, 1) : Eigen::Vector2d(1, 0), t_slip = Perp(n);
+    const Eigen::Vector2d F = n + uniform(-0.9, 0.9) * mu * t_slip;
+    mechanics::ContactTurning t;
+    try {
+      t = mechanics::CompareTurningAtContact(exact, bar.limit_surface(), p_OC, n, F);
+    } catch (const std::invalid_argument&) {
+      continue;
+    }
+    if (!t.converged) continue;
+    const Eigen::Vector2d v_O = 0.02 * (n + t.lateral_exact * t_slip);  // the finger's velocity: it sticks
+    const double omega = 0.02 * t.turn_exact_per_m;
+    if (std::abs(omega) < 0.01) continue;  // near a translation: a ratio of small numbers
+    worst = std::max(worst, std::abs(local.ModelTurnRate(p_OC, v_O) / omega - 1.0));
+    worst_ellipsoid = std::max(worst_ellipsoid, std::abs(ellipsoid.ModelTurnRate(p_OC, v_O) / omega - 1.0));
+  }
+  EXPECT_LT(worst, 0.1);
+  EXPECT_GT(worst_ellipsoid, 0.6);
+  // the capacities at the long-face foot (a table offset): the exact surface's turn at the cone's edges
+  const Eigen::Vector2d foot(0.0, -hy), n(0.0, 1.0);
+  for (int turn : {1, -1}) {
+    const mechanics::ContactTurning edge =
+        mechanics::CompareTurningAtContact(exact, bar.limit_surface(), foot, n, n - turn * mu * Perp(n));
+    ASSERT_TRUE(edge.converged);
+    const Eigen::Vector2d v_C = n + edge.lateral_exact * Perp(n);
+    const double kappa = edge.turn_exact_per_m / v_C.dot(-foot / foot.norm());
+    EXPECT_NEAR(local.CurvatureCapacity(foot, turn), std::abs(kappa), 0.03 * std::abs(kappa)) << turn;
+    EXPECT_GT(local.CurvatureCapacity(foot, turn), 1.4 * ellipsoid.CurvatureCapacity(foot, turn)) << turn;
+  }
+  // near a translation at the foot: the point that moves along h is J's c²/r ahead of O, not the ellipsoid's
+  EXPECT_NEAR(local.ModelPointDistance(foot), J(1, 1) / hy, 1e-3 * J(1, 1) / hy);
+  // the own-model world with the same table turns the box as the law believes
+  sim::EllipsoidSlidingPhysics own(bar, {}, std::make_shared<const ExactTurningTable>(bar, mu));
+  for (const Eigen::Vector2d& v_O : {Eigen::Vector2d(-0.004, 0.02), Eigen::Vector2d(0.006, 0.02)}) {
+    const sim::ContactSolution sol = own.Solve(Pose2(), foot, n, v_O);
+    ASSERT_EQ(sol.mode, mechanics::ContactMode::kSticking);
+    EXPECT_NEAR(sol.V_WO_O.w, local.ModelTurnRate(foot, v_O), 1e-9);
+  }
+  EXPECT_THROW(ExactTurningTable(bar, 0.0), std::invalid_argument);
+  EXPECT_TRUE(std::isnan(table.C2(7, foot, 0.0)));
 }
 
 // The turn rate the learnt gain is measured against is the sliding model's for a sticking push (eq. 4.22), and the

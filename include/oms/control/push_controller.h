@@ -1,7 +1,9 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -68,14 +70,63 @@ enum class TurnModel {
   /// (integrated Coulomb) surface's of the believed object, at the face's foot of O (mechanics::CalcConeEdgeFittedC2):
   /// on the cereal box's long faces c = 40 mm instead of 51 mm (the exact surface turns it 1.66 times faster there)
   kConeEdgeFit,
+  /// c² from the exact surface of the believed support where the finger is and for how hard it turns: per face, at
+  /// 9 contact offsets and 9 force directions across the law's friction cone, the c² of the ellipsoid that turns
+  /// the object as the exact surface does for that contact velocity (ExactTurningTable), and hᵀ J h at a pure push.
+  /// The law's lateral command, its cone and its capacities use it (docs/control.md, "Session 18")
+  kExactLocal,
 };
 const char* ToString(TurnModel model);
+
+/// How the exact (integrated Coulomb) surface of a believed support turns the object where a finger pushes, as the
+/// c² of the ellipsoid that matches it locally (docs/control.md, "Session 18"). For a sticking contact at p_OC moving
+/// with v_C = v_f h + v_l h⊥ (h = −p_OC/|p_OC| through O, h⊥ = ẑ × h), the lateral ratio s = v_l/v_f and the turn
+/// per forward metre κ = ω/v_f; the ellipsoid has κ = −l₂ s, l₂ = r/(c² + r²), so the exact surface's local
+///   c²(s) = −r s/κ − r².
+/// At s → 0 (a translation along h) it is hᵀ J h, the pressure's second moment along h (BoxModel::CalcPressureSecondMoment);
+/// on the bar's long faces at the foot of O it grows from 0.30e-3 to 2.0e-3 m² at the cone's edge, on its short
+/// faces and off the foot it stays within 0.9–1.25 hᵀ J h. Tabulated per outline edge at 9 contact offsets (the
+/// face from end to end) × 9 forces n + a t, a ∈ [−μ, μ] (mechanics::CompareTurningAtContact), interpolated
+/// linearly. Immutable; lookups allocate nothing.
+class ExactTurningTable {
+ public:
+  static constexpr int kOffsets = 13, kForces = 9;
+  /// @param mu the friction coefficient of the cone the table spans (the law's ConeFriction).
+  /// @throws std::invalid_argument unless μ is finite and > 0.
+  ExactTurningTable(const models::BoxModel& model, double mu);
+  /// c² [m²] at the contact p_OC on outline edge `edge` for the lateral ratio s (clamped to the cone's range).
+  double C2(int edge, const Eigen::Vector2d& p_OC, double s) const;
+  /// The lateral ratios at the cone's two edges (force n − μ t, n + μ t) at p_OC on `edge`.
+  void ConeRatios(int edge, const Eigen::Vector2d& p_OC, double& s_minus, double& s_plus) const;
+  int rows() const { return static_cast<int>(rows_.size()); }
+
+ private:
+  struct Row {
+    int n = 0;  // samples, sorted by s (the pure push s = 0 included)
+    std::array<double, kForces + 1> s{}, c2{};
+    double s_minus = 0.0, s_plus = 0.0;
+  };
+  // the two rows around p_OC on `edge` and the weight of the second
+  void Bracket(int edge, const Eigen::Vector2d& p_OC, int& j, double& w) const;
+  struct FaceAngles {
+    double length = 0.0, u_foot = 0.0, d = 0.0, psi_a = 0.0, psi_b = 0.0;
+  };
+  FaceAngles Angles(int edge) const;
+  double OffsetOfRow(int edge, int j) const;  // along the face from its first vertex [m]
+  static double Lookup(const Row& row, double s);
+  geometry::Polygon outline_;
+  Eigen::Matrix2d J_ = Eigen::Matrix2d::Zero();  // the pressure's second moment about O [m²]
+  std::vector<Row> rows_;  // edge-major, kOffsets per edge; c² / hᵀJh against s
+};
 
 /// Design parameters of the point-stabilizing law (docs/control.md). Every gain that depends on the object is
 /// derived from the model (c² = m_max²/f_max², the contact's r, the finger friction), not set per object.
 struct PushControllerParams {
   Guidance guidance = Guidance::kAuxiliaryDirection;
   TurnModel turn_model = TurnModel::kEllipsoid;
+  /// under kExactLocal: the table of the believed object at ConeFriction, shared between the controllers of one
+  /// push and its planner (computed by the controller when empty; 6 ms for a box)
+  std::shared_ptr<const ExactTurningTable> turning_table;
   /// the default share of the contact's largest curvature the planned path turns with (the rest is for feedback);
   /// PlanBestPath also tries others
   double plan_curvature_share = 0.5;
@@ -248,22 +299,33 @@ class PushController {
   double point_gain() const { return point_gain_; }
 
  private:
-  // c² of the face `edge` (params_.turn_model), and the motion cone at p_OC on it
-  double C2OfEdge(int edge) const {
+  // c² the law turns the object by with the contact at p_OC on face `edge` (params_.turn_model), for the lateral
+  // ratio s (kExactLocal; the others do not depend on it)
+  double C2At(int edge, const Eigen::Vector2d& p_OC, double s = 0.0) const {
+    if (table_ && edge >= 0) {
+      const double c2 = table_->C2(edge, p_OC, s);
+      return std::isfinite(c2) && c2 > 0.0 ? c2 : c2_;
+    }
     return c2_face_.empty() || edge < 0 ? c2_ : c2_face_[static_cast<std::size_t>(edge)];
   }
-  // the model's l₂ = r/(c² + r²) on face `edge` at distance r [m] from O (eq. 5.6), without the turn gain [1/m]
-  double ModelL2(int edge, double r) const { return r / (C2OfEdge(edge) + r * r); }
-  // the distance [m] of the steered point ahead of O along h on face `edge` at distance r: the model's c²/r times the
-  // learnt point gain
-  double SteeredPointDistance(int edge, double r) const { return point_gain_ * C2OfEdge(edge) / r; }
+  // the model's l₂ = r/(c² + r²) at distance r [m] from O (eq. 5.6), without the turn gain [1/m]
+  static double ModelL2(double c2, double r) { return r / (c2 + r * r); }
+  // the distance [m] of the steered point ahead of O along h at distance r: the model's c²/r times the learnt point
+  // gain
+  double SteeredPointDistance(double c2, double r) const { return point_gain_ * c2 / r; }
   mechanics::MotionCone ConeAt(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in, int edge) const;
+  // the lateral ratios of the motion cone's − and + edges at p_OC (±1e9: that edge never crosses the forward line)
+  void ConeEdgeRatios(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in, int edge, double& s_minus,
+                      double& s_plus) const;
+  // |κ| per forward metre at the lateral ratio s, with the learnt turn gain [rad/m]
+  double SideCurvature(int edge, const Eigen::Vector2d& p_OC, double s) const;
 
   models::BoxModel model_;
   PushControllerParams params_;
   double c2_;
   double mu_eff_;
   std::vector<double> c2_face_;  // per outline edge under kConeEdgeFit, else empty
+  std::shared_ptr<const ExactTurningTable> table_;  // under kExactLocal
   double turn_gain_ = 1.0;
   double point_gain_ = 1.0;
 };

@@ -69,6 +69,8 @@ struct ControlledPushRequest {
   /// (control::CalcTurnModelFaceC2 of the believed object: one c² per face under kConeEdgeFit, empty: one c), so
   /// that the law and its world agree. Leave it empty: the `ellipsoid` truth is the model's one ellipsoid.
   std::vector<double> own_model_face_c2_m2;
+  /// … and under kExactLocal its table (the controller's turning_table); null: unused
+  std::shared_ptr<const control::ExactTurningTable> own_model_turning_table;
   bool sensor_noise = true;       ///< false: ideal sensors (no noise, bias, latency, drops, outliers, offset)
   ForceSensorParams force_sensor;    ///< the sensors when sensor_noise (defaults: the simulator's)
   FingerSensorParams finger_sensor;

@@ -11,6 +11,10 @@
 #include "oms/sim/sliding_physics.h"
 #include "oms/sim/truth_backend.h"
 
+namespace oms::control {
+class ExactTurningTable;  // oms/control/push_controller.h
+}  // namespace oms::control
+
 namespace oms::sim {
 
 /// Options of the quasi-static truths. Every field has a default.
@@ -37,7 +41,9 @@ struct QuasiStaticOptions {
 class EllipsoidSlidingPhysics final : public SlidingPhysics {
  public:
   /// @throws std::invalid_argument unless face_c2_m2 is empty or holds one finite c² > 0 per outline edge.
-  explicit EllipsoidSlidingPhysics(const models::BoxModel& model, const std::vector<double>& face_c2_m2 = {});
+  /// With a `turning_table`: c² from it at the contact for the finger's lateral ratio (control::TurnModel::kExactLocal).
+  explicit EllipsoidSlidingPhysics(const models::BoxModel& model, const std::vector<double>& face_c2_m2 = {},
+                                   std::shared_ptr<const control::ExactTurningTable> turning_table = nullptr);
   ContactSolution Solve(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_C_O,
                         const Eigen::Vector2d& v_F_O) override;
   double f_max_kinetic() const override { return limit_surface_.f_max(); }
@@ -54,6 +60,7 @@ class EllipsoidSlidingPhysics final : public SlidingPhysics {
   std::vector<mechanics::EllipsoidalLimitSurface> face_limit_surface_;
   std::vector<mechanics::PlanarSlidingModel> face_sliding_;
   geometry::Polygon outline_O_;
+  std::shared_ptr<const control::ExactTurningTable> table_;
 };
 
 /// A quasi-static world for a box: the finger sphere touches the box's sides (contact found with the finger radius

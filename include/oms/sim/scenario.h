@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -78,6 +79,9 @@ struct Scenario {
   /// The `ellipsoid` truth with one c² per outline edge [m²] (the controller's own model under
   /// control::TurnModel::kConeEdgeFit, set by the planner); empty: the model's one c. Not read from YAML.
   std::vector<double> ellipsoid_face_c2_m2;
+  /// The `ellipsoid` truth with c² from this table where the finger is and for its lateral ratio (the controller's
+  /// own model under control::TurnModel::kExactLocal, set by the planner); null: unused. Not read from YAML.
+  std::shared_ptr<const control::ExactTurningTable> ellipsoid_turning_table;
   ExactTruthParams exact;
   MujocoOptions mujoco;
 
