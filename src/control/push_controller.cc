@@ -148,16 +148,20 @@ mechanics::PressureDistribution BelievedPressure(const models::BoxModel& model) 
   constexpr int kCells = 32;
   return p.com_offset_m.head<2>().isZero()
              ? mechanics::PressureDistribution::Uniform(model.support_O(), p.weight_N(), kCells)
-             : mechanics::PressureDistribution::Linear(model.support_O(), Eigen::Vector2d::Zero(), p.weight_N(), kCells);
+             : mechanics::PressureDistribution::Linear(model.support_O(), Eigen::Vector2d::Zero(), p.weight_N(),
+                                                       kCells);
 }
 }  // namespace
 
 ExactTurningTable::ExactTurningTable(const models::BoxModel& model, double mu) : outline_(model.support_O()) {
-  if (!(std::isfinite(mu) && mu > 0.0)) throw std::invalid_argument("ExactTurningTable: μ must be finite and > 0, got " + Str(mu));
+  if (!(std::isfinite(mu) && mu > 0.0)) {
+    throw std::invalid_argument("ExactTurningTable: μ must be finite and > 0, got " + Str(mu));
+  }
   const mechanics::PressureDistribution pressure = BelievedPressure(model);
   const mechanics::ExactLimitSurface exact(pressure, std::max(model.params().mu_table.mu_kinetic, 1e-3));
   J_ = model.CalcPressureSecondMoment();
   rows_.resize(static_cast<std::size_t>(outline_.size() * kOffsets));
+  for (int e = 0; e < outline_.size(); ++e) faces_.push_back(CalcFaceAngles(e));
   for (int e = 0; e < outline_.size(); ++e) {
     const Eigen::Vector2d a = outline_.vertex(e), b = outline_.vertex(e + 1);
     const double length = (b - a).norm();
@@ -196,7 +200,9 @@ ExactTurningTable::ExactTurningTable(const models::BoxModel& model, double mu) :
         // near s = 0 the ratio of two small numbers: the pure push's second moment is the sample there
         if (std::abs(ratio) < 0.02 || !(std::abs(kappa) > 1e-9)) continue;
         const double c2 = -r * ratio / kappa - r * r;
-        if (c2 > 0.0 && std::isfinite(c2)) samples[static_cast<std::size_t>(n_samples++)] = {ratio, c2 / c2_translation};
+        if (c2 > 0.0 && std::isfinite(c2)) {
+          samples[static_cast<std::size_t>(n_samples++)] = {ratio, c2 / c2_translation};
+        }
       }
       std::sort(samples.begin(), samples.begin() + n_samples);
       row.n = n_samples;
@@ -211,12 +217,14 @@ ExactTurningTable::ExactTurningTable(const models::BoxModel& model, double mu) :
 // The rows of a face are spaced evenly in the angle ψ of the line from O to the contact against the face normal,
 // u = u_foot + d tan ψ along the face (d: O's distance from the face's line, u_foot: its foot): the turning changes
 // fastest near the foot of O, where h turns quickest along the face
-ExactTurningTable::FaceAngles ExactTurningTable::Angles(int edge) const {
+ExactTurningTable::FaceAngles ExactTurningTable::CalcFaceAngles(int edge) const {
   const Eigen::Vector2d a = outline_.vertex(edge), b = outline_.vertex(edge + 1);
   FaceAngles f;
+  f.a = a;
   f.length = (b - a).norm();
   if (!(f.length > 0.0)) return f;
   const Eigen::Vector2d t = (b - a) / f.length;
+  f.ab = b - a;
   f.u_foot = -a.dot(t);
   f.d = std::abs(a.x() * t.y() - a.y() * t.x());
   if (f.d > 1e-9) {
@@ -227,16 +235,15 @@ ExactTurningTable::FaceAngles ExactTurningTable::Angles(int edge) const {
 }
 
 double ExactTurningTable::OffsetOfRow(int edge, int j) const {
-  const FaceAngles f = Angles(edge);
+  const FaceAngles& f = faces_[static_cast<std::size_t>(edge)];
   const double x = static_cast<double>(j) / (kOffsets - 1);
   if (!(f.d > 1e-9)) return f.length * x;  // a face whose line passes through O: evenly along it
   return std::clamp(f.u_foot + f.d * std::tan(f.psi_a + x * (f.psi_b - f.psi_a)), 0.0, f.length);
 }
 
 void ExactTurningTable::Bracket(int edge, const Eigen::Vector2d& p_OC, int& j, double& w) const {
-  const FaceAngles f = Angles(edge);
-  const Eigen::Vector2d a = outline_.vertex(edge), b = outline_.vertex(edge + 1);
-  const double u = f.length > 0.0 ? std::clamp((p_OC - a).dot(b - a) / f.length, 0.0, f.length) : 0.0;
+  const FaceAngles& f = faces_[static_cast<std::size_t>(edge)];
+  const double u = f.length > 0.0 ? std::clamp((p_OC - f.a).dot(f.ab) / f.length, 0.0, f.length) : 0.0;
   double x = f.length > 0.0 ? u / f.length : 0.0;
   if (f.d > 1e-9 && f.psi_b > f.psi_a) x = (std::atan2(u - f.u_foot, f.d) - f.psi_a) / (f.psi_b - f.psi_a);
   x = std::clamp(x, 0.0, 1.0) * (kOffsets - 1);
@@ -382,9 +389,7 @@ double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
   const double r = p_OC.norm();
   if (!(r > 1e-9)) return 0.0;
   // per unit forward speed, the lateral interval the cone allows; the smaller side bounds the symmetric capacity
-  const Eigen::Vector2d h = -p_OC / r;
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
-  (void)h;
   double s_minus = 0.0, s_plus = 0.0;
   ConeEdgeRatios(p_OC, -bp.normal, bp.edge, s_minus, s_plus);
   const LateralInterval s = FromEdgeRatios(s_minus, s_plus);
@@ -395,9 +400,7 @@ double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
 double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) const {
   const double r = p_OC.norm();
   if (!(r > 1e-9)) return 0.0;
-  const Eigen::Vector2d h = -p_OC / r;
   const geometry::BoundaryPoint bp = model_.support_O().NearestBoundaryPoint(p_OC);
-  (void)h;
   double s_minus = 0.0, s_plus = 0.0;
   ConeEdgeRatios(p_OC, -bp.normal, bp.edge, s_minus, s_plus);
   const LateralInterval s = FromEdgeRatios(s_minus, s_plus);
@@ -471,7 +474,8 @@ PushPlan PushController::PlanPath(const geometry::Pose2& X_WO, const Eigen::Vect
   const double r = p_OC_end.norm();
   const Eigen::Vector2d h_O = -p_OC_end / r;
   plan.h_angle_rad = std::atan2(h_O.y(), h_O.x());
-  plan.p_OP0 = SteeredPointDistance(C2At(bp.edge, p_OC_end), r) * h_O;  // the contact rolls along its face: the same face
+  // the contact rolls along its face: the same face
+  plan.p_OP0 = SteeredPointDistance(C2At(bp.edge, p_OC_end), r) * h_O;
   plan.curvature_max = MaxCurvature(p_OC);
   if (!(std::max(CurvatureCapacity(p_OC, 1), CurvatureCapacity(p_OC, -1)) > 1e-6)) return plan;
   // from the nonholonomic point of the contact now (the point the law steers) to the goal of the point of the
@@ -686,7 +690,8 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   // in the last L/2 the lateral term fades out and the heading term stiffens (the seed's c_φ: near the goal, align
   // with the goal orientation): a turn there costs little position (1 cm × 3° = 0.5 mm) and the yaw is what is left
   const double beta = std::clamp(d / (0.5 * L), 0.0, 1.0);
-  const double g_phi = beta * 2.0 * w_n + (1.0 - beta) * std::max(2.0 * w_n, kappa_max / params_.heading_saturation_rad);
+  const double g_phi =
+      beta * 2.0 * w_n + (1.0 - beta) * std::max(2.0 * w_n, kappa_max / params_.heading_saturation_rad);
   const double curvature_near = -(beta * w_n * w_n * y + g_phi * std::sin(phi));
   const double w_far = std::clamp((d_A - 0.5 * L) / ((1.0 - 0.5) * L), 0.0, 1.0);
   double curvature = w_far * curvature_far + (1.0 - w_far) * curvature_near;

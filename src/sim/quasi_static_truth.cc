@@ -76,7 +76,8 @@ ContactSolution EllipsoidSlidingPhysics::Solve(const geometry::Pose2& /*X_WO*/, 
   const bool local = std::isfinite(c2_local) && c2_local > 0.0;
   const double c_local = local ? std::sqrt(c2_local) : 1.0;
   const mechanics::PlanarSlidingModel local_sliding(limit_surface_.f_max(), c_local * limit_surface_.f_max());
-  const mechanics::EllipsoidalLimitSurface local_limit_surface(limit_surface_.f_max(), c_local * limit_surface_.f_max());
+  const mechanics::EllipsoidalLimitSurface local_limit_surface(limit_surface_.f_max(),
+                                                               c_local * limit_surface_.f_max());
   const mechanics::PlanarSlidingModel& model = local ? local_sliding : sliding;
   mechanics::PushResult push =
       model.CalcPush(p_OC, n_C_O, v_F_O, finger_slipping_ ? mu_finger_kinetic_ : mu_finger_static_);

@@ -16,9 +16,10 @@ std::unique_ptr<TruthBackend> MakeTruth(const Scenario& s) {
   const models::BoxModel model(s.object);
   switch (s.truth) {
     case TruthKind::kEllipsoid:
-      return std::make_unique<QuasiStaticTruth>("ellipsoid", model, std::make_unique<EllipsoidSlidingPhysics>(
-                                                                          model, s.ellipsoid_face_c2_m2, s.ellipsoid_turning_table),
-                                                s.quasi_static);
+      return std::make_unique<QuasiStaticTruth>(
+          "ellipsoid", model,
+          std::make_unique<EllipsoidSlidingPhysics>(model, s.ellipsoid_face_c2_m2, s.ellipsoid_turning_table),
+          s.quasi_static);
     case TruthKind::kExact: {
       // the true centre of pressure sits at exact.com_offset_m from the nominal one (origin of O): linear pressure.
       // An object whose centre of mass is off its geometric centre has O there (BoxModel), so its pressure is

@@ -36,8 +36,10 @@ TEST(CliTurnModel, TheConeEdgeFitReachesABroadsideGoalTheEllipsoidLawMisses) {
 // ellipsoid: the ellipsoid law ends 6.1 mm off; the law on the exact surface's local table reaches it within 1.3 mm.
 TEST(CliTurnModel, TheExactLocalTableReachesALongFaceGoalOfTheBarTheEllipsoidLawMisses) {
   const std::string push =
-      "push " OMS_SOURCE_DIR "/examples/objects/bar.yaml --from 0.6741789264851487,-0.2899380192653605,14.809839702303185"
-      " --to 0.6288091024054502,-0.500672490643779,-22.844330781917183 --world exact --seed 1000050 --mismatch 0 --json";
+      "push " OMS_SOURCE_DIR
+      "/examples/objects/bar.yaml --from 0.6741789264851487,-0.2899380192653605,14.809839702303185"
+      " --to 0.6288091024054502,-0.500672490643779,-22.844330781917183"
+      " --world exact --seed 1000050 --mismatch 0 --json";
   const json ellipsoid = oms::testing::OmsJson(push);
   const json local = oms::testing::OmsJson(push + " --turn-model exact-local");
   EXPECT_EQ(local["turn_model"], "exact-local");

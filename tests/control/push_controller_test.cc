@@ -299,10 +299,12 @@ TEST(PushController, TheExactLocalModelTurnsTheBoxAsTheExactSurfaceDoes) {
   const double hx = 0.12, hy = 0.03;
   const Eigen::Matrix2d J = bar.CalcPressureSecondMoment();
   EXPECT_NEAR(J(1, 1), 0.06 * 0.06 / 12.0, 1e-15);
-  for (const Eigen::Vector2d& p_OC : {Eigen::Vector2d(0.0, -hy), Eigen::Vector2d(0.05, -hy), Eigen::Vector2d(-hx, 0.01)}) {
+  for (const Eigen::Vector2d& p_OC :
+       {Eigen::Vector2d(0.0, -hy), Eigen::Vector2d(0.05, -hy), Eigen::Vector2d(-hx, 0.01)}) {
     const double r = p_OC.norm();
     const Eigen::Vector2d h = -p_OC / r, n = std::abs(p_OC.y()) == hy ? Eigen::Vector2d(0, 1) : Eigen::Vector2d(1, 0);
-    const mechanics::ContactTurning t = mechanics::CompareTurningAtContact(exact, bar.limit_surface(), p_OC, n, h + 0.01 * Perp(h));
+    const mechanics::ContactTurning t =
+        mechanics::CompareTurningAtContact(exact, bar.limit_surface(), p_OC, n, h + 0.01 * Perp(h));
     ASSERT_TRUE(t.converged);
     const Eigen::Vector2d v_C = n + t.lateral_exact * Perp(n);
     const double s = v_C.dot(Perp(h)) / v_C.dot(h), kappa = t.turn_exact_per_m / v_C.dot(h);

@@ -71,7 +71,7 @@ enum class TurnModel {
   /// on the cereal box's long faces c = 40 mm instead of 51 mm (the exact surface turns it 1.66 times faster there)
   kConeEdgeFit,
   /// c² from the exact surface of the believed support where the finger is and for how hard it turns: per face, at
-  /// 9 contact offsets and 9 force directions across the law's friction cone, the c² of the ellipsoid that turns
+  /// 13 contacts and 9 force directions across the law's friction cone, the c² of the ellipsoid that turns
   /// the object as the exact surface does for that contact velocity (ExactTurningTable), and hᵀ J h at a pure push.
   /// The law's lateral command, its cone and its capacities use it (docs/control.md, "Session 18")
   kExactLocal,
@@ -83,11 +83,13 @@ const char* ToString(TurnModel model);
 /// with v_C = v_f h + v_l h⊥ (h = −p_OC/|p_OC| through O, h⊥ = ẑ × h), the lateral ratio s = v_l/v_f and the turn
 /// per forward metre κ = ω/v_f; the ellipsoid has κ = −l₂ s, l₂ = r/(c² + r²), so the exact surface's local
 ///   c²(s) = −r s/κ − r².
-/// At s → 0 (a translation along h) it is hᵀ J h, the pressure's second moment along h (BoxModel::CalcPressureSecondMoment);
+/// At s → 0 (a translation along h) it is hᵀ J h, the pressure's second moment along h
+/// (BoxModel::CalcPressureSecondMoment);
 /// on the bar's long faces at the foot of O it grows from 0.30e-3 to 2.0e-3 m² at the cone's edge, on its short
-/// faces and off the foot it stays within 0.9–1.25 hᵀ J h. Tabulated per outline edge at 9 contact offsets (the
-/// face from end to end) × 9 forces n + a t, a ∈ [−μ, μ] (mechanics::CompareTurningAtContact), interpolated
-/// linearly. Immutable; lookups allocate nothing.
+/// faces and off the foot it stays within 0.9–1.25 hᵀ J h. Tabulated per outline edge as c²/hᵀJh against s at 13
+/// contacts (spaced evenly in the angle of the line from O, end to end) × 9 forces n + a t, a ∈ [−μ, μ]
+/// (mechanics::CompareTurningAtContact); a lookup takes the two rows around the contact at the same place in the
+/// cone, interpolates linearly and multiplies by hᵀJh there. Immutable; lookups allocate nothing.
 class ExactTurningTable {
  public:
   static constexpr int kOffsets = 13, kForces = 9;
@@ -109,13 +111,15 @@ class ExactTurningTable {
   // the two rows around p_OC on `edge` and the weight of the second
   void Bracket(int edge, const Eigen::Vector2d& p_OC, int& j, double& w) const;
   struct FaceAngles {
+    Eigen::Vector2d a = Eigen::Vector2d::Zero(), ab = Eigen::Vector2d::Zero();  // first vertex, to the second
     double length = 0.0, u_foot = 0.0, d = 0.0, psi_a = 0.0, psi_b = 0.0;
   };
-  FaceAngles Angles(int edge) const;
+  FaceAngles CalcFaceAngles(int edge) const;
   double OffsetOfRow(int edge, int j) const;  // along the face from its first vertex [m]
   static double Lookup(const Row& row, double s);
   geometry::Polygon outline_;
   Eigen::Matrix2d J_ = Eigen::Matrix2d::Zero();  // the pressure's second moment about O [m²]
+  std::vector<FaceAngles> faces_;                 // per outline edge
   std::vector<Row> rows_;  // edge-major, kOffsets per edge; c² / hᵀJh against s
 };
 
@@ -124,8 +128,9 @@ class ExactTurningTable {
 struct PushControllerParams {
   Guidance guidance = Guidance::kAuxiliaryDirection;
   TurnModel turn_model = TurnModel::kEllipsoid;
-  /// under kExactLocal: the table of the believed object at ConeFriction, shared between the controllers of one
-  /// push and its planner (computed by the controller when empty; 6 ms for a box)
+  /// under kExactLocal: the table of the believed object at ConeFriction (it must be that object's), shared between
+  /// the controllers of one push and its planner (sim::RunControlledPush builds one; the controller builds its own
+  /// when empty: 19 ms for a box, BM_ControllerConstruction/2)
   std::shared_ptr<const ExactTurningTable> turning_table;
   /// the default share of the contact's largest curvature the planned path turns with (the rest is for feedback);
   /// PlanBestPath also tries others

@@ -41,7 +41,8 @@ struct QuasiStaticOptions {
 class EllipsoidSlidingPhysics final : public SlidingPhysics {
  public:
   /// @throws std::invalid_argument unless face_c2_m2 is empty or holds one finite c² > 0 per outline edge.
-  /// With a `turning_table`: c² from it at the contact for the finger's lateral ratio (control::TurnModel::kExactLocal).
+  /// With a `turning_table`: c² from it at the contact for the finger's lateral ratio
+  /// (control::TurnModel::kExactLocal).
   explicit EllipsoidSlidingPhysics(const models::BoxModel& model, const std::vector<double>& face_c2_m2 = {},
                                    std::shared_ptr<const control::ExactTurningTable> turning_table = nullptr);
   ContactSolution Solve(const geometry::Pose2& X_WO, const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_C_O,
