@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -73,12 +74,14 @@ ContactSolution EllipsoidSlidingPhysics::Solve(const geometry::Pose2& /*X_WO*/, 
     const double v_f = v_F_O.dot(h), v_l = v_F_O.dot(Eigen::Vector2d(-h.y(), h.x()));
     c2_local = table_->C2(outline_O_.NearestBoundaryPoint(p_OC).edge, p_OC, v_f > 1e-9 ? v_l / v_f : 0.0);
   }
-  const bool local = std::isfinite(c2_local) && c2_local > 0.0;
-  const double c_local = local ? std::sqrt(c2_local) : 1.0;
-  const mechanics::PlanarSlidingModel local_sliding(limit_surface_.f_max(), c_local * limit_surface_.f_max());
-  const mechanics::EllipsoidalLimitSurface local_limit_surface(limit_surface_.f_max(),
-                                                               c_local * limit_surface_.f_max());
-  const mechanics::PlanarSlidingModel& model = local ? local_sliding : sliding;
+  std::optional<mechanics::PlanarSlidingModel> local_sliding;
+  std::optional<mechanics::EllipsoidalLimitSurface> local_limit_surface;
+  if (std::isfinite(c2_local) && c2_local > 0.0) {
+    const double f_max = limit_surface_.f_max(), m_max = std::sqrt(c2_local) * f_max;
+    local_sliding.emplace(f_max, m_max);
+    local_limit_surface.emplace(f_max, m_max);
+  }
+  const mechanics::PlanarSlidingModel& model = local_sliding ? *local_sliding : sliding;
   mechanics::PushResult push =
       model.CalcPush(p_OC, n_C_O, v_F_O, finger_slipping_ ? mu_finger_kinetic_ : mu_finger_static_);
   if (!finger_slipping_ && push.mode != mechanics::ContactMode::kSticking &&
@@ -93,7 +96,7 @@ ContactSolution EllipsoidSlidingPhysics::Solve(const geometry::Pose2& /*X_WO*/, 
   s.v_slip_O = push.v_slip_O;
   // the load on the surface for this twist; its force part is the finger's force (F_O = C F_C)
   if (push.V_WO_O.vector().squaredNorm() > 0.0) {
-    s.F_C_O = (local ? local_limit_surface : limit_surface).CalcWrench(push.V_WO_O).f;
+    s.F_C_O = (local_limit_surface ? *local_limit_surface : limit_surface).CalcWrench(push.V_WO_O).f;
   }
   s.F_static_C_O = static_to_kinetic_ * s.F_C_O;
   return s;

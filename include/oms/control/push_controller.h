@@ -130,7 +130,7 @@ struct PushControllerParams {
   TurnModel turn_model = TurnModel::kEllipsoid;
   /// under kExactLocal: the table of the believed object at ConeFriction (it must be that object's), shared between
   /// the controllers of one push and its planner (sim::RunControlledPush builds one; the controller builds its own
-  /// when empty: 19 ms for a box, BM_ControllerConstruction/2)
+  /// when empty: 18 ms for a box, BM_ControllerConstruction/2)
   std::shared_ptr<const ExactTurningTable> turning_table;
   /// the default share of the contact's largest curvature the planned path turns with (the rest is for feedback);
   /// PlanBestPath also tries others
