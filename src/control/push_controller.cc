@@ -287,6 +287,10 @@ double ExactTurningTable::C2(int edge, const Eigen::Vector2d& p_OC, double s) co
 }
 
 void ExactTurningTable::ConeRatios(int edge, const Eigen::Vector2d& p_OC, double& s_minus, double& s_plus) const {
+  if (edge < 0 || edge >= outline_.size()) {
+    s_minus = s_plus = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   int j = 0;
   double w = 0.0;
   Bracket(edge, p_OC, j, w);

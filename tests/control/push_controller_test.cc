@@ -365,6 +365,12 @@ TEST(PushController, TheExactLocalModelTurnsTheBoxAsTheExactSurfaceDoes) {
   }
   EXPECT_THROW(ExactTurningTable(bar, 0.0), std::invalid_argument);
   EXPECT_TRUE(std::isnan(table.C2(7, foot, 0.0)));
+  double s_minus = 0.0, s_plus = 0.0;
+  table.ConeRatios(-1, foot, s_minus, s_plus);
+  EXPECT_TRUE(std::isnan(s_minus) && std::isnan(s_plus));
+  table.ConeRatios(0, foot, s_minus, s_plus);  // edge 0: the −y face, its foot of O a row
+  EXPECT_LT(s_minus, 0.0);
+  EXPECT_GT(s_plus, 0.0);
 }
 
 // The turn rate the learnt gain is measured against is the sliding model's for a sticking push (eq. 4.22), and the

@@ -96,9 +96,10 @@ class ExactTurningTable {
   /// @param mu the friction coefficient of the cone the table spans (the law's ConeFriction).
   /// @throws std::invalid_argument unless μ is finite and > 0.
   ExactTurningTable(const models::BoxModel& model, double mu);
-  /// c² [m²] at the contact p_OC on outline edge `edge` for the lateral ratio s (clamped to the cone's range).
+  /// c² [m²] at the contact p_OC on outline edge `edge` for the lateral ratio s (clamped to the cone's range);
+  /// NaN for an edge that is not the outline's or a contact at O.
   double C2(int edge, const Eigen::Vector2d& p_OC, double s) const;
-  /// The lateral ratios at the cone's two edges (force n − μ t, n + μ t) at p_OC on `edge`.
+  /// The lateral ratios at the cone's two edges (force n − μ t, n + μ t) at p_OC on `edge` (NaN for a bad edge).
   void ConeRatios(int edge, const Eigen::Vector2d& p_OC, double& s_minus, double& s_plus) const;
   int rows() const { return static_cast<int>(rows_.size()); }
 
