@@ -389,6 +389,11 @@ double PushController::SideCurvature(int edge, const Eigen::Vector2d& p_OC, doub
   return turn_gain_ * ModelL2(C2At(edge, p_OC, s), p_OC.norm()) * std::abs(s);
 }
 
+double PushController::SymmetricCurvature(int edge, const Eigen::Vector2d& p_OC, double s_lo, double s_hi) const {
+  if (!(s_lo < 0.0 && s_hi > 0.0)) return 0.0;
+  return std::min(SideCurvature(edge, p_OC, s_lo), SideCurvature(edge, p_OC, s_hi));
+}
+
 double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
   const double r = p_OC.norm();
   if (!(r > 1e-9)) return 0.0;
@@ -397,8 +402,7 @@ double PushController::MaxCurvature(const Eigen::Vector2d& p_OC) const {
   double s_minus = 0.0, s_plus = 0.0;
   ConeEdgeRatios(p_OC, -bp.normal, bp.edge, s_minus, s_plus);
   const LateralInterval s = FromEdgeRatios(s_minus, s_plus);
-  if (!(s.lo < 0.0 && s.hi > 0.0)) return 0.0;
-  return std::min(SideCurvature(bp.edge, p_OC, s.lo), SideCurvature(bp.edge, p_OC, s.hi));
+  return SymmetricCurvature(bp.edge, p_OC, s.lo, s.hi);
 }
 
 double PushController::CurvatureCapacity(const Eigen::Vector2d& p_OC, int turn) const {
@@ -653,10 +657,7 @@ PushCommand PushController::Compute(const geometry::Pose2& X_WO, const Eigen::Ve
   double s_minus = 0.0, s_plus = 0.0;
   ConeEdgeRatios(p_OC, n_in, bp.edge, s_minus, s_plus);
   LateralInterval s = FromEdgeRatios(s_minus, s_plus);
-  const double kappa_max =
-      std::max(1e-3 * l2, s.lo < 0.0 && s.hi > 0.0
-                              ? std::min(SideCurvature(bp.edge, p_OC, s.lo), SideCurvature(bp.edge, p_OC, s.hi))
-                              : 0.0);
+  const double kappa_max = std::max(1e-3 * l2, SymmetricCurvature(bp.edge, p_OC, s.lo, s.hi));
   if (params_.corner_margin_m > 0.0) {
     const Eigen::Vector2d a = outline.vertex(bp.edge), b = outline.vertex(bp.edge + 1);
     const Eigen::Vector2d t = Perp(n_in);  // the + slip direction

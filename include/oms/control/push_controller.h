@@ -325,6 +325,8 @@ class PushController {
                       double& s_plus) const;
   // |κ| per forward metre at the lateral ratio s, with the learnt turn gain [rad/m]
   double SideCurvature(int edge, const Eigen::Vector2d& p_OC, double s) const;
+  // the smaller of the two sides' for the cone's lateral interval [s_lo, s_hi] (0 unless it holds straight pushing)
+  double SymmetricCurvature(int edge, const Eigen::Vector2d& p_OC, double s_lo, double s_hi) const;
 
   models::BoxModel model_;
   PushControllerParams params_;
