@@ -214,8 +214,8 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
     if (world.truth().in_contact && phase != control::TaskPhase::kBackOff && phase != control::TaskPhase::kRetreat &&
         phase != control::TaskPhase::kDone) {
       const Eigen::Vector2d p_OF = world.truth().X_WO.TransformToChild(world.finger().p_WF.head<2>());
-      const int edge = truth_model.support_O().NearestBoundaryPoint(p_OF).edge;
-      true_faces |= 1u << static_cast<unsigned>(edge % 32);
+      true_faces = WithTouchedFace(true_faces, truth_model.support_O().NearestBoundaryPoint(p_OF),
+                                   truth_model.support_O().size());
     }
     if (task.phase() == control::TaskPhase::kPush && world.truth().in_contact) {
       ++push_steps;
@@ -614,6 +614,19 @@ Feasibility CheckFeasibility(const ControlledPushRequest& q) {
                   ? "; starting " + internal::Str(f.extra_distance_m) + " m farther from the goal would do"
                   : "; no start up to 0.5 m farther does";
   return f;
+}
+
+std::uint32_t WithTouchedFace(std::uint32_t faces, const geometry::BoundaryPoint& nearest, int n_edges) {
+  if (nearest.edge < 0 || n_edges <= 0) return faces;
+  const auto bit = [n_edges](int edge) {
+    return 1u << static_cast<unsigned>(((edge % n_edges) + n_edges) % n_edges % 32);
+  };
+  if (nearest.edge_param <= 0.0 || nearest.edge_param >= 1.0) {
+    // at the vertex shared with the previous edge (param 0) or the next one (param 1)
+    const int other = nearest.edge_param <= 0.0 ? nearest.edge - 1 : nearest.edge + 1;
+    if ((faces & (bit(nearest.edge) | bit(other))) != 0u) return faces;
+  }
+  return faces | bit(nearest.edge);
 }
 
 ControlledPushResult RunControlledPush(const ControlledPushRequest& q, JsonlLog* log) {

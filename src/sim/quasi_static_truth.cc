@@ -116,6 +116,7 @@ QuasiStaticTruth::QuasiStaticTruth(std::string name, const models::BoxModel& mod
 
 void QuasiStaticTruth::Reset(const geometry::Pose2& X_WO) {
   state_ = TruthState{};
+  last_contact_edge_ = -1;
   state_.X_WO = X_WO;
   f_ext_W_.setZero();
   slid_since_rest_m_ = 0.0;
@@ -132,6 +133,16 @@ void QuasiStaticTruth::Displace(const geometry::Pose2& X_WO) {
   state_.X_WO = X_WO;
   state_.object_moving = false;
   slid_since_rest_m_ = 0.0;
+  if (!(state_.in_contact && convex_ && last_contact_edge_ >= 0)) return;
+  // A knock cannot carry the box through the finger that touches it: where the jump would put the finger inside
+  // the box, the box ends against the finger on the face the finger touched (pushed out along that face's normal).
+  // Left to the next step, the penetration would be removed along whatever face is nearest the finger's centre
+  // inside the box — near a corner the neighbouring face, which the finger then touches as if it had gone round.
+  const Eigen::Vector2d a = outline_O_.vertex(last_contact_edge_);
+  const Eigen::Vector2d e = outline_O_.vertex(last_contact_edge_ + 1) - a;
+  const Eigen::Vector2d n_O = Eigen::Vector2d(e.y(), -e.x()).normalized();  // outward: the outline is CCW
+  const double depth = last_finger_radius_m_ - (state_.X_WO.TransformToChild(last_p_WF_) - a).dot(n_O);
+  if (depth > 0.0) state_.X_WO = state_.X_WO.Translated(state_.X_WO.RotateToParent(-n_O) * depth);
 }
 
 geometry::BoundaryPoint QuasiStaticTruth::Nearest(const Eigen::Vector2d& p_WF) const {
@@ -243,6 +254,13 @@ void QuasiStaticTruth::Step(const FingerState& finger, double dt) {
 
   state_.object_moving = pushed;
   if (!pushed) slid_since_rest_m_ = 0.0;
+  // the face the finger touches at the end of the step, for a knock before the next one (Displace)
+  last_contact_edge_ = -1;
+  if (state_.in_contact) {
+    last_contact_edge_ = Nearest(p_end_W.head<2>()).edge;
+    last_p_WF_ = p_end_W.head<2>();
+    last_finger_radius_m_ = finger.radius_m;
+  }
 }
 
 }  // namespace oms::sim

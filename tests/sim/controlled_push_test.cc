@@ -74,6 +74,20 @@ TEST(PerturbParams, OnlyTheChosenGroupsWithTheSameDraws) {
 }
 
 // Ideal sensors, the controller's own model as the world: the law alone, from the start pose of fig. 5.8(b)
+// faces_touched: a face's interior counts; its corner counts as the other face only when neither face that meets
+// there was touched before (square 0.1 m, CCW from (−,−): edge 0 the −y face, edge 1 the +x face)
+TEST(ControlledPush, TheCornerOfThePushedFaceIsNotASecondFace) {
+  const geometry::Polygon square = geometry::Polygon::Rectangle(0.1, 0.1);
+  const auto at = [&](double x, double y) { return square.NearestBoundaryPoint({x, y}); };
+  const std::uint32_t on_minus_y = WithTouchedFace(0u, at(0.02, -0.06), 4);
+  EXPECT_EQ(on_minus_y, 1u);
+  EXPECT_EQ(WithTouchedFace(on_minus_y, at(0.055, -0.055), 4), 1u);  // the −y face's corner with +x
+  EXPECT_EQ(WithTouchedFace(on_minus_y, at(0.06, -0.02), 4), 3u);    // the +x face itself
+  EXPECT_EQ(WithTouchedFace(0b0100u, at(0.055, -0.055), 4), 0b0100u | (1u << at(0.055, -0.055).edge));
+  EXPECT_EQ(WithTouchedFace(on_minus_y, at(-0.055, -0.055), 4), 1u);  // its other corner
+  EXPECT_EQ(WithTouchedFace(on_minus_y, geometry::BoundaryPoint{}, 4), 1u);  // no edge: nothing
+}
+
 TEST(ControlledPush, ReachesTheThesisGoalOnItsOwnModel) {
   ControlledPushRequest q = Request("ice-tea", Pose2(0.96, -0.28, 0.0), Pose2(0.7, -0.12, 0.0), TruthKind::kEllipsoid);
   q.sensor_noise = false;

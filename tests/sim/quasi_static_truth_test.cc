@@ -153,6 +153,33 @@ TEST(QuasiStaticTruth, DisplacedOntoTheFingerIsPushedOffIt) {
   EXPECT_NEAR(truth->state().X_WO.x(), -0.05 + 0.01 + 0.045, 1e-12);
 }
 
+// A knock that would carry the box through the finger touching its −y face, 10 mm from the +x corner, leaves the
+// box against the finger on that face. Resolved along the nearest face instead, the finger (then 5 mm outside the
+// +x face, 2 mm inside the −y face's line) would end on the +x face: a second face the finger never went round to.
+TEST(QuasiStaticTruth, AKnockDoesNotCarryTheBoxThroughTheFinger) {
+  const BoxModel m(*FindCatalogObject("ice-tea"));  // 0.09 × 0.09 m
+  auto truth = EllipsoidTruth(m);
+  truth->Reset(geometry::Pose2());
+  FingerState still;
+  still.p_WF = {0.035, -0.055, 0.05};  // touching the −y face (y = −0.045)
+  still.radius_m = 0.01;
+  truth->Step(still, 0.001);
+  ASSERT_TRUE(truth->state().in_contact);
+  truth->Displace(geometry::Pose2(-0.015, -0.012, 0.0));
+  EXPECT_NEAR(truth->state().X_WO.x(), -0.015, 1e-12);
+  EXPECT_NEAR(truth->state().X_WO.y(), 0.0, 1e-12);  // 12 mm back along the −y face's normal
+  const Eigen::Vector2d p_OF = truth->state().X_WO.TransformToChild(still.p_WF.head<2>());
+  EXPECT_NEAR(p_OF.y(), -0.055, 1e-12);  // the radius outside the −y face's line, past the corner
+  EXPECT_GE(SignedDistance(m, truth->state().X_WO, still.p_WF), 0.01);
+  truth->Step(still, 0.001);
+  EXPECT_NEAR(truth->state().X_WO.x(), -0.015, 1e-12);  // nothing left to push off along the +x face
+  // without a contact before it, a jump is a jump (the next step removes what overlaps)
+  auto away = EllipsoidTruth(m);
+  away->Reset(geometry::Pose2());
+  away->Displace(geometry::Pose2(-0.015, -0.012, 0.0));
+  EXPECT_EQ(away->state().X_WO.y(), -0.012);
+}
+
 TEST(QuasiStaticTruth, ExternalForceMovesTheObjectOnlyBeyondFriction) {
   const BoxModel m(*FindCatalogObject("ice-tea"));
   auto truth = EllipsoidTruth(m);

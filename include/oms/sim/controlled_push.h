@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "oms/control/push_task.h"
+#include "oms/geometry/polygon.h"
 #include "oms/geometry/pose2.h"
 #include "oms/models/box_params.h"
 #include "oms/robot/arm_finger.h"
@@ -151,7 +152,7 @@ struct ControlledPushResult {
   double duration_s = 0.0;
   /// the faces of the real object the finger touched (the truth: the face nearest the finger centre in the true
   /// object's frame, at every step in contact, except while it backs off or retreats, when a poke may shove another
-  /// face onto it)
+  /// face onto it; the corner of a face already touched does not count as the other face, WithTouchedFace)
   int faces_touched = 0;
   /// … and the faces the task believes it pushed (PushTask::faces_touched, on the believed outline)
   int faces_touched_estimated = 0;
@@ -212,6 +213,12 @@ Scenario MakeControlledScenario(const ControlledPushRequest& request);
 /// predicted error. If even that fails, tries starts moved away from the goal to say how much farther it would
 /// need to start (up to 0.5 m).
 Feasibility CheckFeasibility(const ControlledPushRequest& request);
+
+/// `faces` (one bit per outline edge) with the face of a finger contact added: the edge of `nearest`, the finger
+/// centre's nearest boundary point on the true outline of `n_edges` edges. A contact at a vertex adds nothing when
+/// a face that meets there is already in `faces`: the finger at the corner of the face it pushes has not touched
+/// the other face (a knock turns the box under the finger and brings its corner there before the task sees it).
+std::uint32_t WithTouchedFace(std::uint32_t faces, const geometry::BoundaryPoint& nearest, int n_edges);
 
 /// The whole pipeline — feasibility, approach, push, stop, retreat — in the simulator; metrics read the truth.
 /// @throws std::invalid_argument / std::runtime_error from the scenario or the truth, std::invalid_argument for a

@@ -77,6 +77,9 @@ class QuasiStaticTruth final : public TruthBackend {
   void Reset(const geometry::Pose2& X_WO) override;
   void Step(const FingerState& finger, double dt) override;
   const TruthState& state() const override { return state_; }
+  /// The object jumps to X_WO. If the finger touched a face at the end of the last step and X_WO would put the
+  /// finger inside the (convex) box, the box ends against the finger on that face instead, moved out along the
+  /// face's normal: a knock cannot carry the box through the finger.
   void Displace(const geometry::Pose2& X_WO) override;
   void SetExternalForce(const Eigen::Vector2d& f_W) override { f_ext_W_ = f_W; }
   /// Quasi-static: a uniform factor on the table's friction scales the limit surface, so the object moves as
@@ -98,6 +101,10 @@ class QuasiStaticTruth final : public TruthBackend {
   Eigen::Vector2d f_ext_W_ = Eigen::Vector2d::Zero();
   double friction_scale_ = 1.0;
   double slid_since_rest_m_ = 0.0;
+  // the finger's contact at the end of the last step (edge −1: none), for Displace
+  int last_contact_edge_ = -1;
+  Eigen::Vector2d last_p_WF_ = Eigen::Vector2d::Zero();
+  double last_finger_radius_m_ = 0.0;
 };
 
 }  // namespace oms::sim
