@@ -34,8 +34,14 @@ ControlledPushRequest Trial(const FusionBenchOptions& o, int k) {
   q.truth = o.object;
   q.world = o.world;
   q.seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(k);
-  q.start = geometry::Pose2(0.6 + 0.3 * rng.Uniform01(), -0.4 + 0.3 * rng.Uniform01(),
-                            std::numbers::pi * (2.0 * rng.Uniform01() - 1.0));
+  // one draw per statement: the order of a call's arguments is unspecified in C++ (GCC draws the last first, which
+  // this order keeps, so every seed's trials stay what they were; another compiler would otherwise draw others)
+  {
+    const double yaw = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
+    const double y = -0.4 + 0.3 * rng.Uniform01();
+    const double x = 0.6 + 0.3 * rng.Uniform01();
+    q.start = geometry::Pose2(x, y, yaw);
+  }
   const double distance = 0.2 + 0.2 * rng.Uniform01();
   const double direction = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
   const double dyaw = (std::numbers::pi / 4.0) * (2.0 * rng.Uniform01() - 1.0);

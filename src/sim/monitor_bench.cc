@@ -51,8 +51,14 @@ ControlledPushRequest MakeMonitorBenchTrial(const models::BoxParams& object, con
   q.truth = object;
   q.world = TruthKind::kExact;
   q.seed = o.seed * 1000003ULL + 7919ULL * static_cast<std::uint64_t>(object_index) + static_cast<std::uint64_t>(trial);
-  q.start = geometry::Pose2(0.6 + 0.3 * rng.Uniform01(), -0.4 + 0.3 * rng.Uniform01(),
-                            std::numbers::pi * (2.0 * rng.Uniform01() - 1.0));
+  // one draw per statement: the order of a call's arguments is unspecified in C++ (GCC draws the last first, which
+  // this order keeps, so every seed's trials stay what they were; another compiler would otherwise draw others)
+  {
+    const double yaw = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
+    const double y = -0.4 + 0.3 * rng.Uniform01();
+    const double x = 0.6 + 0.3 * rng.Uniform01();
+    q.start = geometry::Pose2(x, y, yaw);
+  }
   const double distance = 0.2 + 0.2 * rng.Uniform01();
   const double direction = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
   const double dyaw = (45.0 / kDegPerRad) * (2.0 * rng.Uniform01() - 1.0);
