@@ -570,6 +570,7 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"finger_slip_fraction", r.finger_slip_fraction},
             {"cone_limited_fraction", r.cone_limited_fraction},
             {"late_turn_deg", r.late_turn_rad * kDeg},
+            {"yaw_excursion_deg", r.yaw_excursion_rad * kDeg},
             {"turn_gain", r.turn_gain},
             {"turn_gain_pairs", r.turn_gain_pairs},
             {"point_gain", r.point_gain},
@@ -588,7 +589,8 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"workspace_exceeded_m", r.workspace_exceeded_m},
             {"predicted_error_mm", 1e3 * r.feasibility.predicted_error_m},
             {"predicted_error_deg", r.feasibility.predicted_error_rad * kDeg},
-            {"predicted_late_turn_deg", r.feasibility.predicted_late_turn_rad * kDeg}};
+            {"predicted_late_turn_deg", r.feasibility.predicted_late_turn_rad * kDeg},
+            {"predicted_yaw_excursion_deg", r.feasibility.predicted_yaw_excursion_rad * kDeg}};
   j["reason"] = r.declined ? json(r.feasibility.reason) : json(nullptr);
   // what the planner chose to push (face −1: the task chose by its own planned paths)
   const oms::control::PushTaskParams& plan = r.feasibility.task;
@@ -733,7 +735,8 @@ json ControlledPush(const std::string& object, const std::string& from, const st
                     const std::string& html, int plan_exact_checks, double plan_saturation_weight,
                     const std::string& camera_calibration, const std::string& workspace = "",
                     const std::string& turn_model = "ellipsoid", const std::string& turn_gain = "learn",
-                    const std::string& point = "learn", int plan_exact_rescues = 3) {
+                    const std::string& point = "learn", int plan_exact_rescues = 3,
+                    double plan_excursion_weight = 0.0) {
   oms::sim::ControlledPushRequest q;
   q.task.controller.turn_model = ParseTurnModel(turn_model);
   q.task.adapt_turn_gain = ParseTurnGain(turn_gain);
@@ -742,6 +745,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   q.plan_exact_checks = plan_exact_checks;
   q.plan_exact_rescues = plan_exact_rescues;
   q.plan_saturation_weight = plan_saturation_weight;
+  q.plan_excursion_weight = plan_excursion_weight;
   q.task.estimator = oms::control::ParsePoseEstimator(estimator);
   const Instance inst = ResolveInstance(object, belief);
   q.truth = inst.truth;
@@ -800,6 +804,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   j["plan_exact_checks"] = q.plan_exact_checks;
   j["plan_exact_rescues"] = q.plan_exact_rescues;
   j["plan_saturation_weight"] = q.plan_saturation_weight;
+  j["plan_excursion_weight"] = q.plan_excursion_weight;
   j["turn_model"] = oms::control::ToString(q.task.controller.turn_model);
   j["turn_gain_mode"] = q.task.adapt_turn_gain ? "learn" : "fixed";
   j["nonholonomic_point_mode"] = q.task.adapt_turn_gain && q.task.adapt_point ? "learn" : "model";
@@ -820,8 +825,14 @@ oms::sim::ControlledPushRequest BenchTrial(const Instance& inst, oms::sim::Truth
   q.truth = object;
   q.world = world;
   q.seed = seed * 1000003ULL + static_cast<std::uint64_t>(trial);
-  q.start = oms::geometry::Pose2(0.6 + 0.3 * rng.Uniform01(), -0.4 + 0.3 * rng.Uniform01(),
-                                 std::numbers::pi * (2.0 * rng.Uniform01() - 1.0));
+  // one draw per statement: the order of a call's arguments is unspecified in C++ (GCC draws the last first, which
+  // this order keeps, so every seed's trials stay what they were; another compiler would otherwise draw others)
+  {
+    const double yaw = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
+    const double y = -0.4 + 0.3 * rng.Uniform01();
+    const double x = 0.6 + 0.3 * rng.Uniform01();
+    q.start = oms::geometry::Pose2(x, y, yaw);
+  }
   const double distance = 0.2 + 0.2 * rng.Uniform01();
   const double direction = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
   const double dyaw = (45.0 / kDeg) * (2.0 * rng.Uniform01() - 1.0);
@@ -883,7 +894,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
                   const std::string& camera_calibration, const std::string& poke_at,
                   const std::string& turn_model = "ellipsoid", const std::string& mismatch_params = "all",
                   const std::string& turn_gain = "learn", const std::string& point = "learn",
-                  int plan_exact_rescues = 3) {
+                  int plan_exact_rescues = 3, double plan_excursion_weight = 0.0) {
   oms::internal::CheckedTrials(trials, "--trials");
   const oms::control::TurnModel turn = ParseTurnModel(turn_model);
   const bool learn_turn_gain = ParseTurnGain(turn_gain);
@@ -906,6 +917,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().plan_exact_checks = plan_exact_checks;
     reqs.back().plan_exact_rescues = plan_exact_rescues;
     reqs.back().plan_saturation_weight = plan_saturation_weight;
+    reqs.back().plan_excursion_weight = plan_excursion_weight;
     reqs.back().task.controller.turn_model = turn;
     reqs.back().task.adapt_turn_gain = learn_turn_gain;
     reqs.back().task.adapt_point = learn_point;
@@ -968,6 +980,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"plan_exact_checks", plan_exact_checks},
             {"plan_exact_rescues", plan_exact_rescues},
             {"plan_saturation_weight", plan_saturation_weight},
+            {"plan_excursion_weight", plan_excursion_weight},
             {"turn_model", oms::control::ToString(turn)},
             {"turn_gain_mode", turn_gain},
             {"nonholonomic_point_mode", learn_turn_gain && learn_point ? "learn" : "model"},
@@ -1322,10 +1335,17 @@ int main(int argc, char** argv) {
                    "with --from/--to: rank the planner's passing pushes by their final error plus this times the share "
                    "of the push clipped to the motion cone (default 1; 0: by the final error alone)")
       ->check(CLI::Range(0.0, 100.0));
+  double push_excursion_weight = 0.0;
+  push->add_option("--plan-excursion-weight", push_excursion_weight,
+                   "with --from/--to: rank the planner's passing pushes also by this times how far a push turns the box "
+                   "away from its goal yaw beyond the start's error, in radians (yaw_excursion_deg; default 0: not "
+                   "by it)")
+      ->check(CLI::Range(0.0, 100.0));
   std::string push_turn_model = "ellipsoid";
   push->add_option("--turn-model", push_turn_model,
-                   "with --from/--to: what the law turns the box by: ellipsoid (the model's one c, default) or "
-                   "cone-edge (per face, the c that matches the exact surface's turn at the finger cone's edge)")
+                   "with --from/--to: what the law turns the box by: ellipsoid (the model's one c, default), "
+                   "cone-edge (per face, the c that matches the exact surface's turn at the finger cone's edge) or "
+                   "exact-local (the exact surface of the believed object where the finger is, a table per face)")
       ->check(CLI::IsMember({"ellipsoid", "cone-edge", "exact-local"}));
   std::string push_turn_gain = "learn";
   push->add_option("--turn-gain", push_turn_gain,
@@ -1404,10 +1424,17 @@ int main(int argc, char** argv) {
                     "control: rank the planner's passing pushes by their final error plus this times the share of the "
                     "push clipped to the motion cone (default 1; 0: by the final error alone)")
       ->check(CLI::Range(0.0, 100.0));
+  double bench_excursion_weight = 0.0;
+  bench->add_option("--plan-excursion-weight", bench_excursion_weight,
+                    "control: rank the planner's passing pushes also by this times how far a push turns the box away "
+                    "from its goal yaw beyond the start's error, in radians (yaw_excursion_deg; default 0: not by "
+                    "it)")
+      ->check(CLI::Range(0.0, 100.0));
   std::string bench_turn_model = "ellipsoid";
   bench->add_option("--turn-model", bench_turn_model,
-                    "control: what the law turns the box by: ellipsoid (the model's one c, default) or cone-edge (per "
-                    "face, the c that matches the exact surface's turn at the finger cone's edge; docs/control.md)")
+                    "control: what the law turns the box by: ellipsoid (the model's one c, default), cone-edge (per "
+                    "face, the c that matches the exact surface's turn at the finger cone's edge) or exact-local (the "
+                    "exact surface of the believed object where the finger is, a table per face; docs/control.md)")
       ->check(CLI::IsMember({"ellipsoid", "cone-edge", "exact-local"}));
   std::string bench_turn_gain = "learn";
   bench->add_option("--turn-gain", bench_turn_gain,
@@ -1563,7 +1590,8 @@ int main(int argc, char** argv) {
                                                    bench_estimator, bench_belief, bench_exact_checks,
                                                    bench_saturation_weight, bench_camera_calibration,
                                                    bench_poke_at, bench_turn_model, bench_mismatch_params,
-                                                   bench_turn_gain, bench_point, bench_exact_rescues)
+                                                   bench_turn_gain, bench_point, bench_exact_rescues,
+                                                   bench_excursion_weight)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -1594,7 +1622,7 @@ int main(int argc, char** argv) {
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
                              push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks,
                              push_saturation_weight, push_camera_calibration, push_workspace, push_turn_model,
-                             push_turn_gain, push_point, push_exact_rescues);
+                             push_turn_gain, push_point, push_exact_rescues, push_excursion_weight);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

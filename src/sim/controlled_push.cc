@@ -165,6 +165,7 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   Readings readings;
   double over_limit_since = -1.0;
   double late_yaw = std::numeric_limits<double>::quiet_NaN();  // the truth's yaw where it came within 6 cm
+  const double start_yaw_error = std::abs(geometry::WrapAngle(q.start.theta() - q.goal.theta()));
   const models::BoxModel truth_model(s.object);
   std::uint32_t true_faces = 0;  // the real object's faces the finger touched, one bit per outline edge
   while (!task.done() && !world.done()) {
@@ -204,6 +205,10 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
       log->Begin(world.time(), "estimate").Field("x_m", X.x()).Field("y_m", X.y()).Field("yaw_rad", X.theta())
           .Field("estimator", control::ToString(task_params.estimator)).Field("phase", control::ToString(task.phase()))
           .End();
+    }
+    if (task.phase() == control::TaskPhase::kPush) {
+      const double yaw_error = std::abs(geometry::WrapAngle(world.truth().X_WO.theta() - q.goal.theta()));
+      out.yaw_excursion_rad = std::max(out.yaw_excursion_rad, yaw_error - start_yaw_error);
     }
     if (task.phase() == control::TaskPhase::kPush && std::isnan(late_yaw) &&
         (world.truth().X_WO.translation() - q.goal.translation()).norm() < kLateTurnDistance_m) {
@@ -472,8 +477,9 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
   control::PushTaskParams chosen = nominal.task;
   double best_score = std::numeric_limits<double>::infinity();
   const double w_sat = nominal.plan_saturation_weight;
+  const double w_exc = nominal.plan_excursion_weight;
   struct Passing {
-    double rank;  // the own-model score + w_sat × the share of the push clipped to the cone
+    double rank;  // the own-model score + w_sat × the share of the push clipped to the cone + w_exc × the excursion
     int order;  // in the candidate list (ties keep it)
     control::PushTaskParams task;
     ControlledPushResult result;
@@ -496,7 +502,8 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
       score = std::max(score, Score(nominal, Run(noisy, nullptr)));
     }
     if (score < 1.0) {
-      passing.push_back({score + w_sat * r.cone_limited_fraction, static_cast<int>(passing.size()), t, r});
+      passing.push_back({score + w_sat * r.cone_limited_fraction + w_exc * r.yaw_excursion_rad,
+                         static_cast<int>(passing.size()), t, r});
     } else if (nominal.plan_exact_rescues > 0 && score < 100.0) {
       failing.push_back({score, static_cast<int>(failing.size()), t, r});
     }
@@ -586,6 +593,7 @@ Feasibility CheckFeasibility(const ControlledPushRequest& q) {
   f.predicted_error_m = r.final_error_m;
   f.predicted_error_rad = r.final_error_rad;
   f.predicted_late_turn_rad = r.late_turn_rad;
+  f.predicted_yaw_excursion_rad = r.yaw_excursion_rad;
   if (r.reached) return f;
   f.feasible = false;
   f.reason = "the best of " + std::to_string(f.candidates_tried) +
@@ -633,6 +641,10 @@ ControlledPushResult RunControlledPush(const ControlledPushRequest& q, JsonlLog*
   if (!(std::isfinite(q.plan_saturation_weight) && q.plan_saturation_weight >= 0.0)) {
     throw std::invalid_argument("plan_saturation_weight must be finite and >= 0, got " +
                                 internal::Str(q.plan_saturation_weight));
+  }
+  if (!(std::isfinite(q.plan_excursion_weight) && q.plan_excursion_weight >= 0.0)) {
+    throw std::invalid_argument("plan_excursion_weight must be finite and >= 0, got " +
+                                internal::Str(q.plan_excursion_weight));
   }
   ControlledPushResult out;
   if (q.task.controller.turn_model == control::TurnModel::kExactLocal && !q.task.controller.turning_table) {

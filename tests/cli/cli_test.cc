@@ -196,6 +196,19 @@ TEST(Cli, ControlledPushReachesTheThesisGoalAndReportsTheContractFields) {
   EXPECT_NEAR(j["final_pose"]["x_m"].get<double>(), 0.7, 0.005);
   EXPECT_NEAR(j["final_pose"]["y_m"].get<double>(), -0.12, 0.005);
   EXPECT_TRUE(j["reason"].is_null());
+  // a pure translation, yet the law first turns the box towards the auxiliary direction and back (50° on this push):
+  // the excursion beyond the start's yaw error, and the planner's own model predicted it (ellipsoid world, no mismatch)
+  EXPECT_GT(j["yaw_excursion_deg"].get<double>(), 20.0);
+  EXPECT_NEAR(j["yaw_excursion_deg"].get<double>(), j["predicted_yaw_excursion_deg"].get<double>(), 3.0);
+  EXPECT_EQ(j["plan_excursion_weight"].get<double>(), 0.0);  // the default
+  // … all of it before its last 6 cm: there it turns 0.8° (0.13° predicted)
+  EXPECT_LT(j["late_turn_deg"].get<double>(), 2.0);
+  EXPECT_NEAR(j["late_turn_deg"].get<double>(), j["predicted_late_turn_deg"].get<double>(), 1.0);
+  // ranked with the excursion (1 rad counts as the success bound) the planner pushes a smaller swing: 43°
+  const json k = Json("push ice-tea --from 0.96,-0.28,0 --to 0.7,-0.12,0 --world ellipsoid --seed 2 "
+                      "--plan-excursion-weight 1 --json");
+  EXPECT_TRUE(k["reached"].get<bool>());
+  EXPECT_LT(k["yaw_excursion_deg"].get<double>(), j["yaw_excursion_deg"].get<double>() - 3.0);
   std::ifstream in(log);
   std::string first;
   ASSERT_TRUE(std::getline(in, first));
@@ -220,6 +233,7 @@ TEST(Cli, BenchControlReportsRates) {
   EXPECT_TRUE(j["final_error_deg"].contains("p95"));
   EXPECT_EQ(j["plan_exact_checks"].get<int>(), 3);  // the default
   EXPECT_EQ(j["plan_saturation_weight"].get<double>(), 1.0);  // the default
+  EXPECT_EQ(j["plan_excursion_weight"].get<double>(), 0.0);  // the default
   // seeded: the same figures again
   EXPECT_EQ(Json("bench control --object coffee --trials 4 --world ellipsoid --mismatch 0 --seed 3 --json")["final_error_mm"],
             j["final_error_mm"]);
@@ -229,6 +243,9 @@ TEST(Cli, BenchControlReportsRates) {
   EXPECT_EQ(Json("bench control --object coffee --trials 1 --world ellipsoid --mismatch 0 --seed 3 "
                  "--plan-saturation-weight 0.5 --json")["plan_saturation_weight"].get<double>(),
             0.5);
+  EXPECT_EQ(Json("bench control --object coffee --trials 1 --world ellipsoid --mismatch 0 --seed 3 "
+                 "--plan-excursion-weight 1 --json")["plan_excursion_weight"].get<double>(),
+            1.0);
 }
 
 // --camera-calibration touch (the default): the calibration is run first and reported with what it left (the
@@ -335,6 +352,9 @@ TEST(Cli, BadInputIsOneErrorLineAndNonZeroExit) {
       {"bench control --object ice-tea --trials 2 --plan-saturation-weight -1 --json", 2, "--plan-saturation-weight"},
       {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --plan-saturation-weight nan --json", 1,
        "plan_saturation_weight must be finite"},
+      {"bench control --object ice-tea --trials 2 --plan-excursion-weight -1 --json", 2, "--plan-excursion-weight"},
+      {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --plan-excursion-weight nan --json", 1,
+       "plan_excursion_weight must be finite"},
       {"push ice-tea --from 0.9,-0.2,0 --to 0.7,-0.1,0 --camera-calibration laser --json", 2, "--camera-calibration"},
       {"bench control --object ice-tea --trials 2 --camera-calibration 1 --json", 2, "--camera-calibration"},
       {"calibrate-camera --at 1,x,0 --json", 1, "--at: expected X,Y,YAW"},

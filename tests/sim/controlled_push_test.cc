@@ -246,6 +246,58 @@ TEST(ControlledPush, AfterAPokeThePlannerChoosesAgainOnTheSameFace) {
   EXPECT_EQ(again.face_choices, 2);
 }
 
+// Bench trial 48 of `oms bench control --object ice-tea --pokes 2` (±20 % mismatch, the camera calibrated by touch
+// as the bench does). Of the planner's passing pushes the one ranked first without the excursion first turns the box
+// 2.2° farther from its goal yaw than it starts (its own model; 2.3° on the truth) and then back; after the two pokes
+// it passes the goal 10.8 mm and 5.2° off. Ranked with the excursion (plan_excursion_weight), the planner pushes one
+// whose yaw error never grows, and it is reached after both pokes.
+TEST(ControlledPush, PrefersPassingCandidatesThatKeepTheBoxNearItsGoalYaw) {
+  const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
+  ControlledPushRequest q = Request("ice-tea", Pose2(0.63240597980720703, -0.35303599621891107, 0.50487695437026825),
+                                    Pose2(0.41163452557162666, -0.3788649774331343, -0.11608372434055159),
+                                    TruthKind::kExact);
+  q.seed = 1000051;
+  q.believed = PerturbParams(truth, 0.2, q.seed);
+  q.believed_uncertainty = 0.2;
+  const struct {
+    double t_s, dx_m, dy_m, dyaw_deg;
+  } pokes[] = {{6.0, 0.0052461271531674108, 0.008513410003799864, 10.0},
+               {9.0, -0.00027920721923623551, -0.0099961014064847489, 10.0}};
+  for (const auto& k : pokes) {
+    Perturbation p;
+    p.kind = Perturbation::Kind::kDisplace;
+    p.t_s = k.t_s;
+    p.d_W = Eigen::Vector2d(k.dx_m, k.dy_m);
+    p.dyaw_rad = k.dyaw_deg * kDeg;
+    q.perturbations.push_back(p);
+  }
+  exploration::FingerProcedureOptions o;
+  o.world = TruthKind::kExact;
+  o.seed = StreamSeed(1, 0x63616c6962ULL);  // the bench's calibration for seed 1
+  const exploration::CameraCalibration c = exploration::CalibrateCamera(o);
+  ASSERT_TRUE(c.ok) << c.status;
+  control::UseCameraCalibration(q.task, c.X_hatW_W, 5e-4, 0.05 * kDeg);
+  q.plan_excursion_weight = 0.0;
+  const ControlledPushResult swinging = RunControlledPush(q);
+  q.plan_excursion_weight = 1.0;
+  const ControlledPushResult kept = RunControlledPush(q);
+  EXPECT_FALSE(swinging.declined);
+  EXPECT_FALSE(swinging.reached);
+  EXPECT_GT(swinging.final_error_m, 0.008);  // 10.8 mm, 5.2°
+  EXPECT_GT(swinging.final_error_rad, 4.0 * kDeg);
+  EXPECT_GT(swinging.feasibility.predicted_yaw_excursion_rad, 1.5 * kDeg);  // 2.2° on the own model
+  EXPECT_GT(swinging.yaw_excursion_rad, 1.5 * kDeg);  // 2.3° on the truth
+  EXPECT_TRUE(kept.reached) << kept.end_reason << " " << kept.final_error_m << " m " << kept.final_error_rad / kDeg
+                            << " deg";
+  EXPECT_LT(kept.final_error_m, 0.0045);  // 3.8 mm, 1.0°
+  EXPECT_LT(kept.feasibility.predicted_yaw_excursion_rad, 0.1 * kDeg);  // never farther from the goal yaw: 0
+  EXPECT_LT(kept.yaw_excursion_rad, 0.1 * kDeg);
+  // the same number of planning runs: only the ranking changed
+  EXPECT_EQ(kept.feasibility.candidates_tried, swinging.feasibility.candidates_tried);
+  q.plan_excursion_weight = -1.0;
+  EXPECT_THROW(RunControlledPush(q), std::invalid_argument);
+}
+
 // the observer watches the real push only: never the planner's own-model runs (their world is the ellipsoid, their
 // clock starts again at 0), and it sees every step of the real one, in order
 TEST(ControlledPush, TheObserverSeesOnlyTheRealPush) {

@@ -104,6 +104,12 @@ struct ControlledPushRequest {
   /// error over the success bounds (1 = at the bound). 0: by the final error alone (docs/control.md, "Session 9").
   /// It ranks only where there is a choice: with plan_exact_checks > 0 and at least two passing candidates.
   double plan_saturation_weight = 1.0;
+  /// … and by + this × how far the push swings the object away from its goal yaw beyond its start's error
+  /// (ControlledPushResult::yaw_excursion_rad, in radians): of two pushes that both end well, the one that never turns
+  /// the box far from its goal has more room left when a disturbance comes late. 0 (the default): not ranked by it;
+  /// at 1 pokes were survived a little more often and the undisturbed goals a little less (docs/control.md,
+  /// "Session 19"). Like plan_saturation_weight it ranks only where there is a choice.
+  double plan_excursion_weight = 0.0;
   /// After a disturbance (a poke: the estimator re-seeds) the task re-places the finger on the same face; with this
   /// the planner first searches that face's push lines, homing gains and guidance again on its own model from the
   /// new estimate (PushTaskParams::choose_on_face). Needs check_feasibility and plan_candidates.
@@ -140,6 +146,7 @@ struct Feasibility {
   control::PushTaskParams task;     ///< the task parameters chosen (face, push angle, homing gain)
   int candidates_tried = 0;
   double predicted_late_turn_rad = 0.0;  ///< the nominal run's late_turn_rad
+  double predicted_yaw_excursion_rad = 0.0;  ///< the nominal run's yaw_excursion_rad
 };
 
 struct ControlledPushResult {
@@ -163,6 +170,10 @@ struct ControlledPushResult {
   /// how far the object turned after it first came within 6 cm of its goal (the truth's yaw, during the push) [rad]:
   /// a push that leaves a big turn to its last centimetres has little room for what its model does not know
   double late_turn_rad = 0.0;
+  /// how much farther from its goal yaw the object turned during the push than it started (the truth's yaw; 0: it
+  /// never was farther) [rad]: a push that swings the box away from its goal yaw leaves the turn back to the rest of
+  /// the way, and a disturbance there leaves it too little room
+  double yaw_excursion_rad = 0.0;
   double push_time_s = 0.0;
   int face_choices = 0;  ///< how often the planner re-chose how to push on the face after a disturbance
   /// the turn gain the law had learnt by the end (control::TurnGainEstimator; 1: not adapting or nothing learnt)
