@@ -571,6 +571,10 @@ json ControlledPushJson(const oms::sim::ControlledPushRequest& q, const oms::sim
             {"cone_limited_fraction", r.cone_limited_fraction},
             {"late_turn_deg", r.late_turn_rad * kDeg},
             {"yaw_excursion_deg", r.yaw_excursion_rad * kDeg},
+            {"face_choices", r.face_choices},
+            {"disturbed_beyond_reach", r.disturbed_beyond_reach},
+            {"replan_predicted_error_mm", r.face_choices > 0 ? json(1e3 * r.replan_predicted_error_m) : json(nullptr)},
+            {"replan_predicted_error_deg", r.face_choices > 0 ? json(r.replan_predicted_error_rad * kDeg) : json(nullptr)},
             {"turn_gain", r.turn_gain},
             {"turn_gain_pairs", r.turn_gain_pairs},
             {"point_gain", r.point_gain},
@@ -928,6 +932,9 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
   std::vector<std::string> errors;
   RunPushes(reqs, n_threads, res, errors);
   int success = 0, declined = 0, failed_run = 0, attempted = 0, declined_but_reached = 0;
+  // pushes a disturbance left out of one-shot reach by the planner's own prediction: how many, how many were reached
+  // anyway, and how many of the attempted pushes that failed
+  int beyond_reach = 0, beyond_reach_but_reached = 0, attempted_failed = 0, attempted_failed_beyond_reach = 0;
   std::vector<double> err_mm, err_deg, dur;
   json list = json::array();
   for (std::size_t i = 0; i < reqs.size(); ++i) {
@@ -947,6 +954,14 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
       dur.push_back(r.duration_s);
     }
     if (r.reached && !r.declined) ++success;
+    if (r.disturbed_beyond_reach) {
+      ++beyond_reach;
+      if (r.reached) ++beyond_reach_but_reached;
+    }
+    if (!r.declined && !r.reached) {
+      ++attempted_failed;
+      if (r.disturbed_beyond_reach) ++attempted_failed_beyond_reach;
+    }
     if (list_trials) {
       json j = ControlledPushJson(reqs[i], r);
       j["trial"] = i;
@@ -970,6 +985,11 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"success_rate_attempted", attempted > 0 ? success / static_cast<double>(attempted) : 0.0},
             {"declined_rate", declined / n},
             {"declined_forced_success_rate", declined > 0 ? declined_but_reached / static_cast<double>(declined) : 0.0},
+            {"disturbed_beyond_reach_rate", beyond_reach / n},
+            {"disturbed_beyond_reach_success_rate",
+             beyond_reach > 0 ? beyond_reach_but_reached / static_cast<double>(beyond_reach) : 0.0},
+            {"failed_disturbed_beyond_reach_share",
+             attempted_failed > 0 ? attempted_failed_beyond_reach / static_cast<double>(attempted_failed) : 0.0},
             {"errors", failed_run},
             {"final_error_mm", {{"median", Percentile(err_mm, 0.5)}, {"p95", Percentile(err_mm, 0.95)}}},
             {"final_error_deg", {{"median", Percentile(err_deg, 0.5)}, {"p95", Percentile(err_deg, 0.95)}}},

@@ -404,6 +404,7 @@ void PushTask::Replace(int edge, double t_s, bool disturbed) {
       params_.controller.guidance = choice->guidance;
       controller_ = PushController(model_, params_.controller);
       ++face_choices_;
+      last_face_choice_ = choice;
     }
   }
   // a new point on the same face (one face per push), with the planned lean of the push line

@@ -118,6 +118,10 @@ std::string DescribePushOutcome(const sim::ControlledPushResult& r, std::string_
   std::string s = who + " stopped " + off + " from its goal after " + Format("%.1f s", r.duration_s) + ": " +
                   EndReasonWords(r.end_reason);
   if (r.faces_touched > 1) s += Format(", and the finger touched %.0f faces", r.faces_touched);
+  if (r.disturbed_beyond_reach) {
+    s += Format("; a disturbance had left the goal out of reach of one push (predicted %.1f mm and %.1f\xC2\xB0 off)",
+                1e3 * r.replan_predicted_error_m, r.replan_predicted_error_rad * kRadToDeg);
+  }
   return s;
 }
 

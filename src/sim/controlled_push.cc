@@ -237,6 +237,11 @@ ControlledPushResult RunInScenario(const Scenario& s, const ControlledPushReques
   for (int i = 0; i < 200 && !world.done(); ++i) step_world(Eigen::Vector3d::Zero());
   out.end_reason = task.done() ? task.end_reason() : "time_limit";
   out.face_choices = task.face_choices();
+  if (const auto& c = task.last_face_choice()) {
+    out.disturbed_beyond_reach = !c->predicted_reached;
+    out.replan_predicted_error_m = c->predicted_error_m;
+    out.replan_predicted_error_rad = c->predicted_error_rad;
+  }
   out.turn_gain = task.turn_gain().gain();
   out.turn_gain_pairs = task.turn_gain().pairs();
   out.point_gain = task.turn_gain().point_gain();
@@ -580,7 +585,9 @@ std::optional<control::FaceChoice> ChooseOnFace(const ControlledPushRequest& q, 
   ControlledPushResult r;
   int tried = 0;
   const control::PushTaskParams t = BestCandidate(nominal, r, tried, edge);
-  return control::FaceChoice{t.push_angle_rad, t.controller.homing_gain, t.controller.guidance};
+  // the own model's bounds are plan_margin × the request's: reached on them is the goal still in reach
+  return control::FaceChoice{t.push_angle_rad, t.controller.homing_gain, t.controller.guidance, r.reached,
+                             r.final_error_m, r.final_error_rad};
 }
 
 }  // namespace

@@ -201,6 +201,9 @@ TEST(Cli, ControlledPushReachesTheThesisGoalAndReportsTheContractFields) {
   EXPECT_GT(j["yaw_excursion_deg"].get<double>(), 20.0);
   EXPECT_NEAR(j["yaw_excursion_deg"].get<double>(), j["predicted_yaw_excursion_deg"].get<double>(), 3.0);
   EXPECT_EQ(j["plan_excursion_weight"].get<double>(), 0.0);  // the default
+  EXPECT_EQ(j["face_choices"].get<int>(), 0);  // undisturbed: no re-choice, so no prediction of one
+  EXPECT_FALSE(j["disturbed_beyond_reach"].get<bool>());
+  EXPECT_TRUE(j["replan_predicted_error_mm"].is_null());
   // … all of it before its last 6 cm: there it turns 0.8° (0.13° predicted)
   EXPECT_LT(j["late_turn_deg"].get<double>(), 2.0);
   EXPECT_NEAR(j["late_turn_deg"].get<double>(), j["predicted_late_turn_deg"].get<double>(), 1.0);
@@ -234,6 +237,9 @@ TEST(Cli, BenchControlReportsRates) {
   EXPECT_EQ(j["plan_exact_checks"].get<int>(), 3);  // the default
   EXPECT_EQ(j["plan_saturation_weight"].get<double>(), 1.0);  // the default
   EXPECT_EQ(j["plan_excursion_weight"].get<double>(), 0.0);  // the default
+  // no pokes, no disturbance: nothing re-chosen, nothing flagged
+  EXPECT_EQ(j["disturbed_beyond_reach_rate"].get<double>(), 0.0);
+  EXPECT_EQ(j["failed_disturbed_beyond_reach_share"].get<double>(), 0.0);
   // seeded: the same figures again
   EXPECT_EQ(Json("bench control --object coffee --trials 4 --world ellipsoid --mismatch 0 --seed 3 --json")["final_error_mm"],
             j["final_error_mm"]);

@@ -76,6 +76,14 @@ TEST(EventSentences, TheOutcomeSaysReachedDeclinedOrWhyItStopped) {
   EXPECT_EQ(DescribePushOutcome(r, "ice-tea"),
             "the ice tea box stopped 0.6 mm and 0.3\xC2\xB0 from its goal after 14.2 s: it ran out of time, and the "
             "finger touched 2 faces");
+  r.end_reason = "passed";
+  r.faces_touched = 1;
+  r.disturbed_beyond_reach = true;  // what the planner said when it chose again after a poke
+  r.replan_predicted_error_m = 0.0051;
+  r.replan_predicted_error_rad = 2.3 * kDeg;
+  EXPECT_EQ(DescribePushOutcome(r, "ice-tea"),
+            "the ice tea box stopped 0.6 mm and 0.3\xC2\xB0 from its goal after 14.2 s: the box passed its goal"
+            "; a disturbance had left the goal out of reach of one push (predicted 5.1 mm and 2.3\xC2\xB0 off)");
   r.declined = true;
   r.feasibility.reason = "the goal needs more turning than the way allows";
   r.feasibility.extra_distance_m = 0.12;

@@ -2,9 +2,11 @@
 #include "oms/sim/controlled_push.h"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -27,6 +29,40 @@ ControlledPushRequest Request(const char* object, const Pose2& start, const Pose
   q.start = start;
   q.goal = goal;
   q.world = world;
+  return q;
+}
+
+struct Poke {
+  double t_s, dx_m, dy_m, dyaw_deg;
+};
+
+// the bench's strong pokes, given: the object jumps by (dx, dy) and turns by dyaw at t
+void AddPokes(ControlledPushRequest& q, const std::vector<Poke>& pokes) {
+  for (const Poke& k : pokes) {
+    Perturbation p;
+    p.kind = Perturbation::Kind::kDisplace;
+    p.t_s = k.t_s;
+    p.d_W = Eigen::Vector2d(k.dx_m, k.dy_m);
+    p.dyaw_rad = k.dyaw_deg * kDeg;
+    q.perturbations.push_back(p);
+  }
+}
+
+// a trial of `oms bench control --pokes 2` (seed 1, ±20 % mismatch, the camera calibrated by touch as the bench does)
+ControlledPushRequest BenchPokeTrial(const Pose2& start, const Pose2& goal, std::uint64_t seed,
+                                     const std::vector<Poke>& pokes) {
+  const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
+  ControlledPushRequest q = Request("ice-tea", start, goal, TruthKind::kExact);
+  q.seed = seed;
+  q.believed = PerturbParams(truth, 0.2, q.seed);
+  q.believed_uncertainty = 0.2;
+  AddPokes(q, pokes);
+  exploration::FingerProcedureOptions o;
+  o.world = TruthKind::kExact;
+  o.seed = StreamSeed(1, 0x63616c6962ULL);  // the bench's calibration for seed 1
+  const exploration::CameraCalibration c = exploration::CalibrateCamera(o);
+  EXPECT_TRUE(c.ok) << c.status;
+  control::UseCameraCalibration(q.task, c.X_hatW_W, 5e-4, 0.05 * kDeg);
   return q;
 }
 
@@ -218,18 +254,8 @@ TEST(ControlledPush, AfterAPokeThePlannerChoosesAgainOnTheSameFace) {
   q.seed = 1000013;
   q.believed = PerturbParams(truth, 0.2, q.seed);
   q.believed_uncertainty = 0.2;
-  const struct {
-    double t_s, dx_m, dy_m, dyaw_deg;
-  } pokes[] = {{6.0, 0.0025281241887772634, -0.0096751531298537759, 10.0},
-               {9.0, 0.006482636277214418, -0.007614159631721914, -10.0}};
-  for (const auto& k : pokes) {
-    Perturbation p;
-    p.kind = Perturbation::Kind::kDisplace;
-    p.t_s = k.t_s;
-    p.d_W = Eigen::Vector2d(k.dx_m, k.dy_m);
-    p.dyaw_rad = k.dyaw_deg * kDeg;
-    q.perturbations.push_back(p);
-  }
+  AddPokes(q, {{6.0, 0.0025281241887772634, -0.0096751531298537759, 10.0},
+               {9.0, 0.006482636277214418, -0.007614159631721914, -10.0}});
   // ranked by the final error alone, as when this case was found: the test is about the re-choice after a poke, and
   // the saturation ranking (plan_saturation_weight) changes the first choice on this trial
   q.plan_saturation_weight = 0.0;
@@ -244,6 +270,9 @@ TEST(ControlledPush, AfterAPokeThePlannerChoosesAgainOnTheSameFace) {
                              << again.final_error_rad / kDeg << " deg";
   EXPECT_EQ(again.faces_touched, 1);
   EXPECT_EQ(again.face_choices, 2);
+  EXPECT_FALSE(again.disturbed_beyond_reach);
+  EXPECT_EQ(fixed.replan_predicted_error_m, 0.0);  // no re-choice: nothing predicted, nothing flagged
+  EXPECT_FALSE(fixed.disturbed_beyond_reach);
 }
 
 // Bench trial 48 of `oms bench control --object ice-tea --pokes 2` (±20 % mismatch, the camera calibrated by touch
@@ -252,31 +281,11 @@ TEST(ControlledPush, AfterAPokeThePlannerChoosesAgainOnTheSameFace) {
 // it passes the goal 10.8 mm and 5.2° off. Ranked with the excursion (plan_excursion_weight), the planner pushes one
 // whose yaw error never grows, and it is reached after both pokes.
 TEST(ControlledPush, PrefersPassingCandidatesThatKeepTheBoxNearItsGoalYaw) {
-  const models::BoxParams truth = *models::FindCatalogObject("ice-tea");
-  ControlledPushRequest q = Request("ice-tea", Pose2(0.63240597980720703, -0.35303599621891107, 0.50487695437026825),
-                                    Pose2(0.41163452557162666, -0.3788649774331343, -0.11608372434055159),
-                                    TruthKind::kExact);
-  q.seed = 1000051;
-  q.believed = PerturbParams(truth, 0.2, q.seed);
-  q.believed_uncertainty = 0.2;
-  const struct {
-    double t_s, dx_m, dy_m, dyaw_deg;
-  } pokes[] = {{6.0, 0.0052461271531674108, 0.008513410003799864, 10.0},
-               {9.0, -0.00027920721923623551, -0.0099961014064847489, 10.0}};
-  for (const auto& k : pokes) {
-    Perturbation p;
-    p.kind = Perturbation::Kind::kDisplace;
-    p.t_s = k.t_s;
-    p.d_W = Eigen::Vector2d(k.dx_m, k.dy_m);
-    p.dyaw_rad = k.dyaw_deg * kDeg;
-    q.perturbations.push_back(p);
-  }
-  exploration::FingerProcedureOptions o;
-  o.world = TruthKind::kExact;
-  o.seed = StreamSeed(1, 0x63616c6962ULL);  // the bench's calibration for seed 1
-  const exploration::CameraCalibration c = exploration::CalibrateCamera(o);
-  ASSERT_TRUE(c.ok) << c.status;
-  control::UseCameraCalibration(q.task, c.X_hatW_W, 5e-4, 0.05 * kDeg);
+  ControlledPushRequest q =
+      BenchPokeTrial(Pose2(0.63240597980720703, -0.35303599621891107, 0.50487695437026825),
+                     Pose2(0.41163452557162666, -0.3788649774331343, -0.11608372434055159), 1000051,
+                     {{6.0, 0.0052461271531674108, 0.008513410003799864, 10.0},
+                      {9.0, -0.00027920721923623551, -0.0099961014064847489, 10.0}});
   q.plan_excursion_weight = 0.0;
   const ControlledPushResult swinging = RunControlledPush(q);
   q.plan_excursion_weight = 1.0;
@@ -292,10 +301,32 @@ TEST(ControlledPush, PrefersPassingCandidatesThatKeepTheBoxNearItsGoalYaw) {
   EXPECT_LT(kept.final_error_m, 0.0045);  // 3.8 mm, 1.0°
   EXPECT_LT(kept.feasibility.predicted_yaw_excursion_rad, 0.1 * kDeg);  // never farther from the goal yaw: 0
   EXPECT_LT(kept.yaw_excursion_rad, 0.1 * kDeg);
+  EXPECT_FALSE(kept.disturbed_beyond_reach);  // both re-choices found a push that reaches on the own model
   // the same number of planning runs: only the ranking changed
   EXPECT_EQ(kept.feasibility.candidates_tried, swinging.feasibility.candidates_tried);
   q.plan_excursion_weight = -1.0;
   EXPECT_THROW(RunControlledPush(q), std::invalid_argument);
+}
+
+// Bench trial 8 of `oms bench control --object ice-tea --pokes 2`: the second poke leaves the box 24 mm from its goal
+// with 24° to turn. Re-choosing on the pushed face from the estimate, the planner finds no push its own model brings
+// within the bounds, and says so (disturbed_beyond_reach); the push it goes on with swings the box round and passes
+// the goal 41 mm off. The trial of the test before, reached after both pokes, is not flagged.
+TEST(ControlledPush, SaysWhenADisturbanceLeftTheGoalOutOfReach) {
+  const ControlledPushRequest q =
+      BenchPokeTrial(Pose2(0.6768068195518091, -0.26039277380300779, 2.1237533178939492),
+                     Pose2(0.83658454837038754, -0.13466828632205821, 1.5871979010005637), 1000011,
+                     {{6.0, 0.0099133933691539344, 0.0013132524161085018, -10.0},
+                      {9.0, -0.0067222927353421938, -0.007403430311711293, 10.0}});
+  const ControlledPushResult r = RunControlledPush(q);
+  EXPECT_FALSE(r.declined);
+  EXPECT_FALSE(r.reached);
+  EXPECT_GT(r.final_error_m, 0.03);
+  EXPECT_EQ(r.face_choices, 2);
+  EXPECT_TRUE(r.disturbed_beyond_reach);
+  // the own model's best after the second poke: just outside the bounds (5.1 mm, 2.3°), and the truth far worse
+  EXPECT_TRUE(r.replan_predicted_error_m > q.success_position_m || r.replan_predicted_error_rad > q.success_yaw_rad);
+  EXPECT_LT(r.replan_predicted_error_m, r.final_error_m);
 }
 
 // the observer watches the real push only: never the planner's own-model runs (their world is the ellipsoid, their

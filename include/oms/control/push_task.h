@@ -253,6 +253,11 @@ struct FaceChoice {
   double push_angle_rad = 0.0;  ///< the push line's lean from the face normal (CalcPushingPointOnFace)
   double homing_gain = 2.5;     ///< PushControllerParams::homing_gain
   Guidance guidance = Guidance::kAuxiliaryDirection;
+  /// what the chooser predicts for it (the simulator's planner: on its own model, from the estimate): whether it
+  /// reaches the goal within the success bounds, and its final error [m], [rad]
+  bool predicted_reached = true;
+  double predicted_error_m = 0.0;
+  double predicted_error_rad = 0.0;
 };
 
 struct PushTaskParams {
@@ -370,6 +375,8 @@ class PushTask {
   const std::string& end_reason() const { return end_reason_; }
   /// How often PushTaskParams::choose_on_face changed how the finger pushes (after disturbances).
   int face_choices() const { return face_choices_; }
+  /// The last choice PushTaskParams::choose_on_face made (nullopt: none yet).
+  const std::optional<FaceChoice>& last_face_choice() const { return last_face_choice_; }
   const PoseTracker& tracker() const { return tracker_; }
   const prediction::PoseFilter& filter() const { return filter_; }
   /// The estimate the law runs on (PushTaskParams::estimator).
@@ -436,6 +443,7 @@ class PushTask {
   }
   TaskPhase phase_ = TaskPhase::kWaitForCamera;
   int face_choices_ = 0;  // how often choose_on_face changed the push
+  std::optional<FaceChoice> last_face_choice_;
   std::string end_reason_;
   std::optional<PushingPoint> point_;
   Eigen::Vector3d p_WF_ = Eigen::Vector3d::Zero(), v_WF_ = Eigen::Vector3d::Zero();

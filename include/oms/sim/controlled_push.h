@@ -176,6 +176,13 @@ struct ControlledPushResult {
   double yaw_excursion_rad = 0.0;
   double push_time_s = 0.0;
   int face_choices = 0;  ///< how often the planner re-chose how to push on the face after a disturbance
+  /// The last re-choice after a disturbance found no push on the face that its own model (or the exact surface of
+  /// the belief, for a rescue) predicts to reach the goal from the estimate: the disturbance left the goal out of
+  /// one-shot reach. The task goes on with the best push it found; this is what to tell the high level. Its
+  /// prediction: replan_predicted_error_m, _rad (0 without a re-choice).
+  bool disturbed_beyond_reach = false;
+  double replan_predicted_error_m = 0.0;
+  double replan_predicted_error_rad = 0.0;
   /// the turn gain the law had learnt by the end (control::TurnGainEstimator; 1: not adapting or nothing learnt)
   double turn_gain = 1.0;
   int turn_gain_pairs = 0;  ///< camera frame pairs it rests on
