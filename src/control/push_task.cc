@@ -754,7 +754,11 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
       {
         const double d = last_.position_error_m;
         min_goal_distance_m_ = std::min(min_goal_distance_m_, d);
-        const double still_planned = plan_.valid ? plan_.path.length_m() - path_s_ : 0.0;
+        // the plan still to go counts only while the box is still near it: a box driven off its plan is not on a
+        // loop that leads back
+        const bool near_plan =
+            plan_.valid && last_.on_path && std::abs(last_.path_lateral_m) < params_.leaving_margin_m;
+        const double still_planned = near_plan ? plan_.path.length_m() - path_s_ : 0.0;
         if (d > min_goal_distance_m_ + params_.leaving_margin_m && d > still_planned + params_.leaving_margin_m) {
           Finish("leaving", t_s);
           break;

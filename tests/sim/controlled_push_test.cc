@@ -329,6 +329,24 @@ TEST(ControlledPush, SaysWhenADisturbanceLeftTheGoalOutOfReach) {
   EXPECT_LT(r.replan_predicted_error_m, r.final_error_m);
 }
 
+// Bench trial 241 of `oms bench control --object ice-tea --pokes 2`: the chosen push swings the box 67° from its goal
+// yaw, the second poke comes mid-swing 48 mm from the goal, and the push chosen again drives the box through the goal
+// and on. While the plan still to go counted however far the box had left it, the task stopped ("leaving") only
+// 289 mm from the goal; counted only while the box is near its plan, it stops at 189 mm (the leaving margin, 15 cm
+// beyond the closest approach, and the camera's delay).
+TEST(ControlledPush, ABoxDrivenOffItsPlanIsLeaving) {
+  const ControlledPushRequest q =
+      BenchPokeTrial(Pose2(0.75354635674699144, -0.25807401379374661, -2.9878533321980996),
+                     Pose2(0.67210025740366564, -0.47578184962196357, -2.8482605111558952), 1000244,
+                     {{6.0, 0.00097324198304435047, -0.0099525273193515982, -10.0},
+                      {9.0, 0.0067075641194398929, 0.007416777169606926, -10.0}});
+  const ControlledPushResult r = RunControlledPush(q);
+  EXPECT_FALSE(r.reached);
+  EXPECT_EQ(r.end_reason, "leaving");
+  EXPECT_LT(r.final_error_m, 0.21);
+  EXPECT_GT(r.final_error_m, q.task.leaving_margin_m);  // it did leave: past the closest approach by the margin
+}
+
 // the observer watches the real push only: never the planner's own-model runs (their world is the ellipsoid, their
 // clock starts again at 0), and it sees every step of the real one, in order
 TEST(ControlledPush, TheObserverSeesOnlyTheRealPush) {

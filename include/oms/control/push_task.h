@@ -282,7 +282,8 @@ struct PushTaskParams {
   double retreat_m = 0.02;            ///< back off this far after stopping [m]
   double time_limit_s = 60.0;
   /// stop ("leaving") when the object is this much farther from the goal than it has been during the push, and
-  /// farther than the planned path still to go by as much (a planned loop may lead away) [m]
+  /// farther than the planned path still to go by as much (a planned loop may lead away; the plan counts only while
+  /// the box is within this of it) [m]
   double leaving_margin_m = 0.15;
   int max_reapproaches = 3;
   /// re-place the finger when the push line through O leans more than this share of atan μ_eff from the normal
