@@ -829,19 +829,9 @@ oms::sim::ControlledPushRequest BenchTrial(const Instance& inst, oms::sim::Truth
   q.truth = object;
   q.world = world;
   q.seed = seed * 1000003ULL + static_cast<std::uint64_t>(trial);
-  // one draw per statement: the order of a call's arguments is unspecified in C++ (GCC draws the last first, which
-  // this order keeps, so every seed's trials stay what they were; another compiler would otherwise draw others)
-  {
-    const double yaw = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
-    const double y = -0.4 + 0.3 * rng.Uniform01();
-    const double x = 0.6 + 0.3 * rng.Uniform01();
-    q.start = oms::geometry::Pose2(x, y, yaw);
-  }
-  const double distance = 0.2 + 0.2 * rng.Uniform01();
-  const double direction = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
-  const double dyaw = (45.0 / kDeg) * (2.0 * rng.Uniform01() - 1.0);
-  q.goal = oms::geometry::Pose2(q.start.x() + distance * std::cos(direction),
-                                q.start.y() + distance * std::sin(direction), q.start.theta() + dyaw);
+  const oms::sim::BenchPush push = oms::sim::DrawBenchPush(rng);
+  q.start = push.start;
+  q.goal = push.goal;
   q.true_cop_offset_m = inst.true_cop_offset_m;
   q.believed = oms::sim::PerturbParams(inst.belief_is_truth ? object : inst.belief, mismatch, q.seed, groups);
   q.believed_uncertainty = mismatch;

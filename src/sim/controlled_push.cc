@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -642,6 +643,17 @@ std::uint32_t WithTouchedFace(std::uint32_t faces, const geometry::BoundaryPoint
     if ((faces & (bit(nearest.edge) | bit(other))) != 0u) return faces;
   }
   return faces | bit(nearest.edge);
+}
+
+BenchPush DrawBenchPush(Rng& rng) {
+  const double yaw = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
+  const double y = -0.4 + 0.3 * rng.Uniform01();
+  const double x = 0.6 + 0.3 * rng.Uniform01();
+  const double distance = 0.2 + 0.2 * rng.Uniform01();
+  const double direction = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
+  const double dyaw = (std::numbers::pi / 4.0) * (2.0 * rng.Uniform01() - 1.0);
+  return {geometry::Pose2(x, y, yaw),
+          geometry::Pose2(x + distance * std::cos(direction), y + distance * std::sin(direction), yaw + dyaw)};
 }
 
 ControlledPushResult RunControlledPush(const ControlledPushRequest& q, JsonlLog* log) {

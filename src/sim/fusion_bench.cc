@@ -34,19 +34,9 @@ ControlledPushRequest Trial(const FusionBenchOptions& o, int k) {
   q.truth = o.object;
   q.world = o.world;
   q.seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(k);
-  // one draw per statement: the order of a call's arguments is unspecified in C++ (GCC draws the last first, which
-  // this order keeps, so every seed's trials stay what they were; another compiler would otherwise draw others)
-  {
-    const double yaw = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
-    const double y = -0.4 + 0.3 * rng.Uniform01();
-    const double x = 0.6 + 0.3 * rng.Uniform01();
-    q.start = geometry::Pose2(x, y, yaw);
-  }
-  const double distance = 0.2 + 0.2 * rng.Uniform01();
-  const double direction = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
-  const double dyaw = (std::numbers::pi / 4.0) * (2.0 * rng.Uniform01() - 1.0);
-  q.goal = geometry::Pose2(q.start.x() + distance * std::cos(direction), q.start.y() + distance * std::sin(direction),
-                           q.start.theta() + dyaw);
+  const BenchPush push = DrawBenchPush(rng);
+  q.start = push.start;
+  q.goal = push.goal;
   q.believed = PerturbParams(o.object, o.mismatch, q.seed);
   q.believed_uncertainty = o.mismatch;
   q.check_feasibility = false;  // every trial is pushed: the estimators are compared, not the controller

@@ -51,19 +51,9 @@ ControlledPushRequest MakeMonitorBenchTrial(const models::BoxParams& object, con
   q.truth = object;
   q.world = TruthKind::kExact;
   q.seed = o.seed * 1000003ULL + 7919ULL * static_cast<std::uint64_t>(object_index) + static_cast<std::uint64_t>(trial);
-  // one draw per statement: the order of a call's arguments is unspecified in C++ (GCC draws the last first, which
-  // this order keeps, so every seed's trials stay what they were; another compiler would otherwise draw others)
-  {
-    const double yaw = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
-    const double y = -0.4 + 0.3 * rng.Uniform01();
-    const double x = 0.6 + 0.3 * rng.Uniform01();
-    q.start = geometry::Pose2(x, y, yaw);
-  }
-  const double distance = 0.2 + 0.2 * rng.Uniform01();
-  const double direction = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
-  const double dyaw = (45.0 / kDegPerRad) * (2.0 * rng.Uniform01() - 1.0);
-  q.goal = geometry::Pose2(q.start.x() + distance * std::cos(direction), q.start.y() + distance * std::sin(direction),
-                           q.start.theta() + dyaw);
+  const BenchPush push = DrawBenchPush(rng);
+  q.start = push.start;
+  q.goal = push.goal;
   q.believed = PerturbParams(object, o.mismatch, q.seed);
   q.believed_uncertainty = o.mismatch;
   // the monitor watches the push, not the plan: skip the own-model planning runs (they do not change the push's

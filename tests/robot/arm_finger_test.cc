@@ -245,13 +245,9 @@ sim::ControlledPushRequest BenchTrial(const models::BoxParams& object, sim::Trut
   q.truth = object;
   q.world = world;
   q.seed = seed * 1000003ULL + static_cast<std::uint64_t>(trial);
-  q.start = geometry::Pose2(0.6 + 0.3 * rng.Uniform01(), -0.4 + 0.3 * rng.Uniform01(),
-                            std::numbers::pi * (2.0 * rng.Uniform01() - 1.0));
-  const double distance = 0.2 + 0.2 * rng.Uniform01();
-  const double direction = std::numbers::pi * (2.0 * rng.Uniform01() - 1.0);
-  const double dyaw = 45.0 * kDeg * (2.0 * rng.Uniform01() - 1.0);
-  q.goal = geometry::Pose2(q.start.x() + distance * std::cos(direction), q.start.y() + distance * std::sin(direction),
-                           q.start.theta() + dyaw);
+  const sim::BenchPush push = sim::DrawBenchPush(rng);  // the same draws as the bench's
+  q.start = push.start;
+  q.goal = push.goal;
   q.believed = sim::PerturbParams(object, mismatch, q.seed);
   q.believed_uncertainty = mismatch;
   q.run_declined = true;

@@ -243,6 +243,17 @@ std::uint32_t WithTouchedFace(std::uint32_t faces, const geometry::BoundaryPoint
 /// plan_saturation_weight that is negative or not finite.
 ControlledPushResult RunControlledPush(const ControlledPushRequest& request, JsonlLog* log = nullptr);
 
+class Rng;
+
+/// The random push of the benches (control, fusion, monitor): a start pose at x 0.6–0.9 m, y −0.4 to −0.1 m (W) with
+/// any yaw, and a goal 0.2–0.4 m away in any direction with a yaw within ±45° of the start's. Five draws from `rng`,
+/// in this order: the start's yaw, y, x (the order GCC gave the three when they were drawn inside one call), then
+/// the goal's distance, direction and yaw change — one per statement, so every compiler draws the same push.
+struct BenchPush {
+  geometry::Pose2 start, goal;
+};
+BenchPush DrawBenchPush(Rng& rng);
+
 /// A `controlled: true` scenario: the controller (believing the scenario's object exactly) pushes from the
 /// scenario's finger start to its goal in the scenario's world — its truth, sensors and perturbations. The push is
 /// planned on the controller's own model first; a goal it declines is still pushed (the scenario asks for the run)
