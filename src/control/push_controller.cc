@@ -340,6 +340,8 @@ void PushControllerParams::Validate() const {
   Require(std::isfinite(corner_margin_m) && corner_margin_m >= 0, "corner_margin_m", corner_margin_m, ">= 0");
   Require(std::isfinite(push_angle_share) && push_angle_share >= 0 && push_angle_share <= 1, "push_angle_share",
           push_angle_share, "in [0, 1]");
+  Require(std::isfinite(max_contact_lean_share) && max_contact_lean_share >= 0 && max_contact_lean_share <= 1,
+          "max_contact_lean_share", max_contact_lean_share, "in [0, 1]");
   Require(std::isfinite(position_tolerance_m) && position_tolerance_m > 0, "position_tolerance_m",
           position_tolerance_m, "> 0");
   Require(std::isfinite(yaw_tolerance_rad) && yaw_tolerance_rad > 0, "yaw_tolerance_rad", yaw_tolerance_rad, "> 0");
@@ -570,6 +572,9 @@ PushingPoint PushController::ChoosePushingPoint(const geometry::Pose2& X_WO, con
       pp.edge = e;
       pp.n_in_O = n_in;
       pp.p_OC = a + u * t_edge;
+      // a line through O leaning near the cone's edge: the task would re-place the finger at the touch
+      const double lean = std::acos(std::clamp(-pp.p_OC.normalized().dot(n_in), -1.0, 1.0));
+      if (offset != 0.0 && lean > params_.max_contact_lean_share * ConeHalfAngle()) continue;
       pp.corner_shift_m = 0.0;
       const PushPlan plan = PlanBestPath(X_WO, pp.p_OC, X_WG, finger_radius_m);
       if (!plan.valid) continue;

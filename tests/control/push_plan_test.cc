@@ -10,6 +10,7 @@
 #include "oms/control/push_controller.h"
 #include "oms/control/push_task.h"
 #include "oms/models/object_catalog.h"
+#include "oms/sim/controlled_push.h"
 #include "oms/sim/random.h"
 #include "oms/sim/world.h"
 
@@ -202,6 +203,37 @@ TEST(ChoosePushingPoint, PicksTheFaceThatFacesTheGoalAndItsCentre) {
   const PushingPoint left = controller.ChoosePushingPoint(X_WO, Pose2(0.8, 0.1, 0.0), 0.01);
   EXPECT_NEAR(left.p_OC.y(), -0.0465, 1e-9);  // the −y face, pushed towards +y
   EXPECT_NEAR(left.n_in_O.y(), 1.0, 1e-12);
+}
+
+// On a thin box the line from an off-centre contact through O leans fast (the cereal box's long face is 26 mm in front
+// of O: 15 mm off the centre leans 30°, the whole cone); the task re-places the finger off a contact leaning more than
+// 0.85 of the cone at the touch, so the choice offers none beyond max_contact_lean_share of it. Seen: bench trial 92
+// (cereal, own-model world) chose the contact 15 mm off, was re-placed to the centre at the touch and pushed its
+// plan from there, saturated the whole way and 165 mm off.
+TEST(ChoosePushingPoint, OffersNoContactTheTaskWouldReplaceAtTheTouch) {
+  const models::BoxModel model = Catalog("cereal");
+  const auto lean_of = [](const PushingPoint& pp) {
+    return std::acos(std::clamp(-pp.p_OC.normalized().dot(pp.n_in_O), -1.0, 1.0));
+  };
+  PushControllerParams anything;
+  anything.max_contact_lean_share = 1.0;
+  const PushController unlimited(model, anything);
+  const PushController controller(model);
+  const double replaced = PushTaskParams{}.replace_push_angle_share * controller.ConeHalfAngle();
+  sim::Rng rng(7);
+  int wide = 0, off_centre = 0;
+  for (int i = 0; i < 60; ++i) {
+    const sim::BenchPush push = sim::DrawBenchPush(rng);  // the control bench's random goals
+    if (lean_of(unlimited.ChoosePushingPoint(push.start, push.goal, 0.01)) > 0.8 * controller.ConeHalfAngle()) ++wide;
+    PushPlan plan;
+    const PushingPoint kept = controller.ChoosePushingPoint(push.start, push.goal, 0.01, &plan);
+    EXPECT_LE(lean_of(kept), 0.75 * controller.ConeHalfAngle() + 1e-12) << "goal " << i;
+    EXPECT_LT(lean_of(kept), replaced);
+    if (std::abs(lean_of(kept)) > 0.1) ++off_centre;
+    EXPECT_TRUE(plan.valid);
+  }
+  EXPECT_GE(wide, 5);        // without the limit the choice leans near the cone's edge for some goals …
+  EXPECT_GE(off_centre, 5);  // … and with it, off-centre contacts are still chosen where they serve
 }
 
 // A push in the own-model world with noiseless sensors (the camera's latency and calibration error as given by the

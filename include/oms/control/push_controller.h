@@ -155,6 +155,10 @@ struct PushControllerParams {
   double corner_margin_m = 0.012;     ///< keep the contact this far from a face end [m]
   /// the initial push line through O makes at most this share of the friction cone's half-angle with the normal
   double push_angle_share = 0.25;
+  /// ChoosePushingPoint offers no contact whose line through O leans more than this share of the friction cone's
+  /// half-angle from the face normal: the task re-places the finger off such a contact at the touch
+  /// (PushTaskParams::replace_push_angle_share, 0.85), and the margin keeps the camera's noise from deciding that
+  double max_contact_lean_share = 0.75;
   double position_tolerance_m = 0.0008;  ///< stop when the position error is below this …
   double yaw_tolerance_rad = 0.003;      ///< … and the yaw error below this [rad]
   /// @throws std::invalid_argument naming the field.
