@@ -739,14 +739,15 @@ json ControlledPush(const std::string& object, const std::string& from, const st
                     const std::string& html, int plan_exact_checks, double plan_saturation_weight,
                     const std::string& camera_calibration, const std::string& workspace = "",
                     const std::string& turn_model = "ellipsoid", const std::string& turn_gain = "learn",
-                    const std::string& point = "learn", int plan_exact_rescues = 3,
-                    double plan_excursion_weight = 0.0) {
+                    const std::string& point = "learn", int plan_exact_rescues = 8,
+                    double plan_excursion_weight = 0.0, int plan_noise_checks = 2) {
   oms::sim::ControlledPushRequest q;
   q.task.controller.turn_model = ParseTurnModel(turn_model);
   q.task.adapt_turn_gain = ParseTurnGain(turn_gain);
   q.task.adapt_point = ParseNonholonomicPoint(point);
   if (!workspace.empty()) std::tie(q.workspace_min_W_m, q.workspace_max_W_m) = ParseWorkspace(workspace);
   q.plan_exact_checks = plan_exact_checks;
+  q.plan_noise_checks = plan_noise_checks;
   q.plan_exact_rescues = plan_exact_rescues;
   q.plan_saturation_weight = plan_saturation_weight;
   q.plan_excursion_weight = plan_excursion_weight;
@@ -806,6 +807,7 @@ json ControlledPush(const std::string& object, const std::string& from, const st
   j["events"] = events;
   j["mismatch"] = mismatch;
   j["plan_exact_checks"] = q.plan_exact_checks;
+  j["plan_noise_checks"] = q.plan_noise_checks;
   j["plan_exact_rescues"] = q.plan_exact_rescues;
   j["plan_saturation_weight"] = q.plan_saturation_weight;
   j["plan_excursion_weight"] = q.plan_excursion_weight;
@@ -888,7 +890,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
                   const std::string& camera_calibration, const std::string& poke_at,
                   const std::string& turn_model = "ellipsoid", const std::string& mismatch_params = "all",
                   const std::string& turn_gain = "learn", const std::string& point = "learn",
-                  int plan_exact_rescues = 3, double plan_excursion_weight = 0.0) {
+                  int plan_exact_rescues = 8, double plan_excursion_weight = 0.0, int plan_noise_checks = 2) {
   oms::internal::CheckedTrials(trials, "--trials");
   const oms::control::TurnModel turn = ParseTurnModel(turn_model);
   const bool learn_turn_gain = ParseTurnGain(turn_gain);
@@ -909,6 +911,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
     reqs.back().arm_options.joint_impedance = impedance;
     reqs.back().task.estimator = oms::control::ParsePoseEstimator(estimator);
     reqs.back().plan_exact_checks = plan_exact_checks;
+    reqs.back().plan_noise_checks = plan_noise_checks;
     reqs.back().plan_exact_rescues = plan_exact_rescues;
     reqs.back().plan_saturation_weight = plan_saturation_weight;
     reqs.back().plan_excursion_weight = plan_excursion_weight;
@@ -988,6 +991,7 @@ json BenchControl(const std::string& object, int trials, const std::string& worl
             {"truth_seed", belief.truth_seed >= 0 ? json(belief.truth_seed) : json(nullptr)},
             {"believed_sources", inst.sources},
             {"plan_exact_checks", plan_exact_checks},
+            {"plan_noise_checks", plan_noise_checks},
             {"plan_exact_rescues", plan_exact_rescues},
             {"plan_saturation_weight", plan_saturation_weight},
             {"plan_excursion_weight", plan_excursion_weight},
@@ -1334,11 +1338,16 @@ int main(int argc, char** argv) {
                    "with --from/--to: re-run this many of the planner's best passing pushes on the exact limit surface "
                    "of the believed object and push the best there (default 3; 0: the own model alone)")
       ->check(CLI::Range(0, 100));
-  int push_exact_rescues = 3;
+  int push_noise_checks = 2;
+  push->add_option("--plan-noise-checks", push_noise_checks,
+                   "with --from/--to: run those pushes this many more times on the planner's own model with the "
+                   "sensors' noise (seeds of its own) and judge each by its worst run (default 2; 0: one noisy run)")
+      ->check(CLI::Range(0, 100));
+  int push_exact_rescues = 8;
   push->add_option("--plan-exact-rescues", push_exact_rescues,
                    "with --from/--to: when no push passes on the planner's own model, re-run this many of its best on "
                    "the exact limit surface of the believed object and push the best that passes there instead of "
-                   "declining (default 3; 0: decline)")
+                   "declining (default 8; 0: decline)")
       ->check(CLI::Range(0, 100));
   double push_saturation_weight = 1.0;
   push->add_option("--plan-saturation-weight", push_saturation_weight,
@@ -1423,10 +1432,15 @@ int main(int argc, char** argv) {
                     "control: re-run this many of the planner's best passing pushes on the exact limit surface of the "
                     "believed object and push the best there (default 3; 0: the own model alone)")
       ->check(CLI::Range(0, 100));
-  int bench_exact_rescues = 3;
+  int bench_noise_checks = 2;
+  bench->add_option("--plan-noise-checks", bench_noise_checks,
+                    "control: run those pushes this many more times on the planner's own model with the sensors' "
+                    "noise (seeds of its own) and judge each by its worst run (default 2; 0: one noisy run)")
+      ->check(CLI::Range(0, 100));
+  int bench_exact_rescues = 8;
   bench->add_option("--plan-exact-rescues", bench_exact_rescues,
                     "control: when no push passes on the planner's own model, re-run this many of its best on the "
-                    "exact limit surface of the believed object and push the best that passes there (default 3; 0: "
+                    "exact limit surface of the believed object and push the best that passes there (default 8; 0: "
                     "decline)")
       ->check(CLI::Range(0, 100));
   double bench_saturation_weight = 1.0;
@@ -1601,7 +1615,7 @@ int main(int argc, char** argv) {
                                                    bench_saturation_weight, bench_camera_calibration,
                                                    bench_poke_at, bench_turn_model, bench_mismatch_params,
                                                    bench_turn_gain, bench_point, bench_exact_rescues,
-                                                   bench_excursion_weight)
+                                                   bench_excursion_weight, bench_noise_checks)
                                     : BenchTruths();
     } else if (*slide_cmd) {
       out = ToppleSlide(object, oms::mechanics::PushMode::kSlide, slide_distance, ts_world, ts_seed, ts_log);
@@ -1632,7 +1646,8 @@ int main(int argc, char** argv) {
         out = ControlledPush(object, push_from, push_to, push_world, push_seed, push_mismatch, push_force, push_log,
                              push_arm, push_impedance, push_estimator, push_belief, push_html, push_exact_checks,
                              push_saturation_weight, push_camera_calibration, push_workspace, push_turn_model,
-                             push_turn_gain, push_point, push_exact_rescues, push_excursion_weight);
+                             push_turn_gain, push_point, push_exact_rescues, push_excursion_weight,
+                             push_noise_checks);
       } else if (*push) {
         out = Push(model, Finite(offset, "--offset"), Finite(speed, "--speed"), Finite(duration, "--duration"));
       }

@@ -733,6 +733,9 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
            std::abs(last_.path_heading_rad) > params_.replan_heading_rad)) {
         ++replans_;
         Plan(t_s);
+        // the box left its path: a new one that would roll the finger off the face or ask for more than the cone
+        // (a loop of a whole turn, seen) is worse than none — the auxiliary direction steers from here
+        if (plan_.valid && (!plan_.fits_face || plan_.capacity_share > 0.9)) plan_ = PushPlan{};
         last_ = controller_.Compute(X, p_WF_law, r, X_WG_, FaceOffset(), &plan_, &path_s_, point_->edge);
       }
       if (last_.status == PushStatus::kPushing && touching_ && replacements_ < params_.max_replacements) {

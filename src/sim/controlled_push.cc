@@ -565,9 +565,18 @@ control::PushTaskParams BestCandidate(const ControlledPushRequest& nominal, Cont
       c.sensor_noise = false;
       // a candidate is as good as the worse of its two models (ties: the own model's order)
       const ControlledPushResult rx = Run(c, nullptr);
-      const double score =
-          std::max(Score(nominal, rx) + w_sat * rx.cone_limited_fraction, passing[i].rank) + 1e-3 * i;
+      double score = std::max(Score(nominal, rx) + w_sat * rx.cone_limited_fraction, passing[i].rank);
       ++tried;
+      // … and of its own-model runs on other noise: the first pass ran one
+      for (int k = 0; nominal.sensor_noise && k < nominal.plan_noise_checks && score < best_exact; ++k) {
+        ControlledPushRequest noisy = nominal;
+        noisy.task = passing[i].task;
+        noisy.seed = nominal.seed ^ (0x706c616eULL + 0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(k + 1));
+        const ControlledPushResult rn = Run(noisy, nullptr);
+        score = std::max(score, Score(nominal, rn) + w_sat * rn.cone_limited_fraction);
+        ++tried;
+      }
+      score += 1e-3 * i;
       if (score < best_exact) {
         best_exact = score;
         chosen = passing[i].task;

@@ -38,7 +38,7 @@ TEST(CliNonholonomicPoint, SteeringTheLearntPointReachesTheThesisCerealStartClos
 
 // Bar bench trial 15 (`oms bench control --object examples/objects/bar.yaml --trials 200 --seed 1 --world exact`,
 // ±20 %): no candidate passes on the planner's ellipsoid, which declines, and the push it would make, forced, ends
-// 16.7 mm off; on the exact surface of the believed bar one does (a push line leaning 17.8° on a long face), and
+// 9.6 mm off (16.7 mm before session 21's contact lean limit); on the exact surface of the believed bar one does (a push line leaning 17.8° on a long face), and
 // pushed it reaches the goal. (Session 16's scenario, bar trial 86, passes on the own model since session 17's
 // leaning push lines.)
 TEST(CliNonholonomicPoint, ThePlannerPushesWhatTheExactSurfaceOfTheBeliefReaches) {
@@ -47,13 +47,13 @@ TEST(CliNonholonomicPoint, ThePlannerPushesWhatTheExactSurfaceOfTheBeliefReaches
                            "--world exact --mismatch 0.2 --seed 1000018 --json";
   const json declined = oms::testing::OmsJson(push + " --plan-exact-rescues 0");
   const json forced = oms::testing::OmsJson(push + " --plan-exact-rescues 0 --force");
-  const json rescued = oms::testing::OmsJson(push);  // 3 by default
+  const json rescued = oms::testing::OmsJson(push);  // 8 by default
   EXPECT_EQ(declined["plan_exact_rescues"], 0);
   EXPECT_TRUE(declined["declined"].get<bool>());
   EXPECT_FALSE(declined["reached"].get<bool>());
   EXPECT_FALSE(forced["reached"].get<bool>());
-  EXPECT_GT(forced["final_error_mm"].get<double>(), 10.0);
-  EXPECT_EQ(rescued["plan_exact_rescues"], 3);
+  EXPECT_GT(forced["final_error_mm"].get<double>(), 7.0);  // honestly declined: forced, it fails (bound 5 mm)
+  EXPECT_EQ(rescued["plan_exact_rescues"], 8);
   EXPECT_FALSE(rescued["declined"].get<bool>());
   EXPECT_TRUE(rescued["reached"].get<bool>()) << rescued["end_reason"];
   EXPECT_LE(rescued["final_error_mm"].get<double>(), 5.0);

@@ -14,12 +14,14 @@ using nlohmann::json;
 // Cereal bench trial 215 (`oms bench control --object cereal --trials 500 --seed 1 --world exact`): the controller
 // believes the box 17 % shorter than it is (ly 0.159 m against 0.192 m), so its c is too small and it expects the box
 // to turn faster than it does. The law learns that it turns at four fifths of the believed rate (0.81), and ends
-// closer than with the model's rate: 0.34 mm / 0.54° against 1.1 mm / 1.06° (with the 4 cm final approach of
-// session 14 the model's rate missed the goal: 6.1 mm / 3.9°).
+// closer than with the model's rate: 0.33 mm / 0.30° against 0.55 mm / 0.86° (with the 4 cm final approach of
+// session 14 the model's rate missed the goal: 6.1 mm / 3.9°). Both push the same candidate, the one a single noisy
+// planner run chooses (`--plan-noise-checks 0`: with more noise seeds the fixed rate's planner, whose own runs turn by
+// the model's rate, chooses another push).
 TEST(CliTurnGain, LearnsThatABoxBelievedShortTurnsSlowerThanItsModelSays) {
   const std::string push =
       "push cereal --from 0.7806,-0.1743,-31.64 --to 0.7569,-0.5115,-18.85 --world exact --mismatch 0.2 "
-      "--seed 1000218 --json";
+      "--seed 1000218 --plan-noise-checks 0 --json";
   const json learnt = oms::testing::OmsJson(push);  // learn is the default
   const json fixed = oms::testing::OmsJson(push + " --turn-gain fixed");
   EXPECT_EQ(learnt["turn_gain_mode"], "learn");

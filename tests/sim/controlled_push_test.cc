@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include "oms/control/push_task.h"
 #include "oms/exploration/finger_procedures.h"
 #include "oms/models/object_catalog.h"
+#include "oms/models/object_yaml.h"
 #include "oms/sim/scenario.h"
 
 namespace oms::sim {
@@ -48,6 +50,16 @@ void AddPokes(ControlledPushRequest& q, const std::vector<Poke>& pokes) {
   }
 }
 
+// the bench's camera calibration for seed 1 in `world` (`oms bench control` calibrates once by touch)
+void UseBenchCalibration(ControlledPushRequest& q, TruthKind world) {
+  exploration::FingerProcedureOptions o;
+  o.world = world;
+  o.seed = StreamSeed(1, 0x63616c6962ULL);
+  const exploration::CameraCalibration c = exploration::CalibrateCamera(o);
+  EXPECT_TRUE(c.ok) << c.status;
+  control::UseCameraCalibration(q.task, c.X_hatW_W, 5e-4, 0.05 * kDeg);
+}
+
 // a trial of `oms bench control --pokes 2` (seed 1, ±20 % mismatch, the camera calibrated by touch as the bench does)
 ControlledPushRequest BenchPokeTrial(const Pose2& start, const Pose2& goal, std::uint64_t seed,
                                      const std::vector<Poke>& pokes) {
@@ -57,12 +69,7 @@ ControlledPushRequest BenchPokeTrial(const Pose2& start, const Pose2& goal, std:
   q.believed = PerturbParams(truth, 0.2, q.seed);
   q.believed_uncertainty = 0.2;
   AddPokes(q, pokes);
-  exploration::FingerProcedureOptions o;
-  o.world = TruthKind::kExact;
-  o.seed = StreamSeed(1, 0x63616c6962ULL);  // the bench's calibration for seed 1
-  const exploration::CameraCalibration c = exploration::CalibrateCamera(o);
-  EXPECT_TRUE(c.ok) << c.status;
-  control::UseCameraCalibration(q.task, c.X_hatW_W, 5e-4, 0.05 * kDeg);
+  UseBenchCalibration(q, TruthKind::kExact);
   return q;
 }
 
@@ -330,21 +337,82 @@ TEST(ControlledPush, SaysWhenADisturbanceLeftTheGoalOutOfReach) {
 }
 
 // Bench trial 241 of `oms bench control --object ice-tea --pokes 2`: the chosen push swings the box 67° from its goal
-// yaw, the second poke comes mid-swing 48 mm from the goal, and the push chosen again drives the box through the goal
-// and on. While the plan still to go counted however far the box had left it, the task stopped ("leaving") only
-// 289 mm from the goal; counted only while the box is near its plan, it stops at 189 mm (the leaving margin, 15 cm
-// beyond the closest approach, and the camera's delay).
-TEST(ControlledPush, ABoxDrivenOffItsPlanIsLeaving) {
-  const ControlledPushRequest q =
+// yaw, the second poke comes mid-swing 48 mm from the goal, and the push chosen again drove the box through the goal
+// and on: the box fell off its planned path and the plan made afresh from there was one the face could not roll
+// through. While the plan still to go counted however far the box had left it, the task stopped ("leaving") only
+// 289 mm from the goal; counted only while the box is near its plan (session 19), at 189 mm. Since such a plan is
+// dropped (the auxiliary direction steers on, session 21) the box is no longer driven off: it ends 8 mm off.
+TEST(ControlledPush, ABoxOffItsPathIsNotDrivenOnByAPlanTheFaceCannotRoll) {
+  ControlledPushRequest q =
       BenchPokeTrial(Pose2(0.75354635674699144, -0.25807401379374661, -2.9878533321980996),
                      Pose2(0.67210025740366564, -0.47578184962196357, -2.8482605111558952), 1000244,
                      {{6.0, 0.00097324198304435047, -0.0099525273193515982, -10.0},
                       {9.0, 0.0067075641194398929, 0.007416777169606926, -10.0}});
+  q.plan_noise_checks = 0;  // session 19's choice (with more noise seeds another push is chosen, 10 mm off)
+  int unfit_steps = 0;
+  q.observer = [&](const World&, const Readings&, const control::PushTask& task) {
+    const control::PushPlan& plan = task.plan();
+    if (task.phase() == control::TaskPhase::kPush && task.replans() > 0 && plan.valid &&
+        (!plan.fits_face || plan.capacity_share > 0.9)) {
+      ++unfit_steps;
+    }
+  };
   const ControlledPushResult r = RunControlledPush(q);
-  EXPECT_FALSE(r.reached);
-  EXPECT_EQ(r.end_reason, "leaving");
-  EXPECT_LT(r.final_error_m, 0.21);
-  EXPECT_GT(r.final_error_m, q.task.leaving_margin_m);  // it did leave: past the closest approach by the margin
+  EXPECT_EQ(unfit_steps, 0);
+  EXPECT_NE(r.end_reason, "leaving");
+  EXPECT_LT(r.final_error_m, 0.015);
+}
+
+// Bench trial 176 of `oms bench control --object cereal --world ellipsoid --mismatch 0`: the box fell 14 mm off its
+// planned path, and the plan made afresh from there was a loop of a whole turn (6.2 rad) that rolled the finger off
+// the face and asked for more than the cone (capacity share 10⁹); tracked, it drove the box 245 mm past its goal. A
+// fresh plan like that is now dropped and the auxiliary direction steers on: whatever plan the task tracks after a
+// re-plan fits the face and the cone.
+TEST(ControlledPush, AFreshPlanAfterTheBoxLeftItsPathFitsTheFaceOrIsDropped) {
+  ControlledPushRequest q = Request("cereal", Pose2(0.760060, -0.262079, -39.746244 * kDeg),
+                                    Pose2(0.595446, 0.032921, -36.364262 * kDeg), TruthKind::kEllipsoid);
+  q.seed = 1000179;
+  UseBenchCalibration(q, TruthKind::kEllipsoid);
+  int replanned_steps = 0, unfit_steps = 0;
+  q.observer = [&](const World&, const Readings&, const control::PushTask& task) {
+    if (task.phase() != control::TaskPhase::kPush || task.replans() == 0) return;
+    ++replanned_steps;
+    const control::PushPlan& plan = task.plan();
+    if (plan.valid && (!plan.fits_face || plan.capacity_share > 0.9)) ++unfit_steps;
+  };
+  const ControlledPushResult r = RunControlledPush(q);
+  EXPECT_GT(replanned_steps, 0);  // the box did leave its path
+  EXPECT_EQ(unfit_steps, 0);
+  EXPECT_NE(r.end_reason, "leaving");
+  EXPECT_LT(r.final_error_m, 0.05);
+}
+
+// Bar bench trial 127 (`oms bench control --object examples/objects/bar.yaml --world ellipsoid --mismatch 0`): judged
+// on one noisy run, the planner pushes its own choice of contact along a planned path, and it ends 8.6 mm / 3.4° off;
+// judged also on two more noise seeds, that push does worse there than another (face 3, its push line leaning), which
+// is pushed and reached.
+TEST(ControlledPush, MoreNoiseSeedsChooseThePushThatSurvivesTheNoise) {
+  ControlledPushRequest q;
+  q.truth = models::LoadObjectYaml(std::string(OMS_SOURCE_DIR) + "/examples/objects/bar.yaml");
+  q.believed = q.truth;
+  q.start = Pose2(0.824823, -0.184035, 141.945795 * kDeg);
+  q.goal = Pose2(0.938859, 0.045729, 106.192867 * kDeg);
+  q.world = TruthKind::kEllipsoid;
+  q.seed = 1000130;
+  UseBenchCalibration(q, TruthKind::kEllipsoid);
+  ControlledPushRequest one = q;
+  one.plan_noise_checks = 0;
+  const ControlledPushResult lucky = RunControlledPush(one);
+  EXPECT_EQ(lucky.feasibility.task.controller.guidance, control::Guidance::kPlannedPath);
+  EXPECT_FALSE(lucky.reached);
+  EXPECT_GT(lucky.final_error_m, 0.005);
+  ASSERT_EQ(q.plan_noise_checks, 2);  // the default
+  const ControlledPushResult robust = RunControlledPush(q);
+  EXPECT_GT(robust.feasibility.candidates_tried, lucky.feasibility.candidates_tried);
+  EXPECT_EQ(robust.feasibility.task.face_edge, 3);
+  EXPECT_TRUE(robust.reached);
+  EXPECT_LT(robust.final_error_m, 0.002);
+  EXPECT_LT(robust.final_error_rad, 0.5 * kDeg);
 }
 
 // the observer watches the real push only: never the planner's own-model runs (their world is the ellipsoid, their

@@ -94,10 +94,16 @@ struct ControlledPushRequest {
   /// models is lowest. The own model alone still decides whether a goal is declined. 0: the own model alone chooses (docs/control.md,
   /// "Session 8").
   int plan_exact_checks = 3;
+  /// … and runs those candidates this many more times on the own model with the request's sensors (seeds of the
+  /// planner's own), judging each by the worst of its runs: one noisy run may be a lucky one, and the elongated
+  /// boxes' long faces end far apart on different noise (docs/control.md, "Session 21"). Needs plan_exact_checks > 0
+  /// and sensor_noise; 0: the one noisy run of the first pass.
+  int plan_noise_checks = 2;
   /// When no candidate passes on the own model, the planner runs this many of the best (ideal sensors) on the exact
   /// limit surface of the believed object too, and pushes the best of them that is reached there instead of
-  /// declining (0: decline; docs/control.md, "Session 16"). The own model's "how much farther" stays the own model's.
-  int plan_exact_rescues = 3;
+  /// declining (0: decline; docs/control.md, "Session 16"; 3 until session 21: 8 leave the cereal box 2.5 % of its
+  /// goals declined, 4.5 % with 3, and reach as many). The own model's "how much farther" stays the own model's.
+  int plan_exact_rescues = 8;
   /// The planner ranks its passing candidates, and judges them on both models, by score + this × the share of the
   /// push the law spent clipped to the motion cone (ControlledPushResult::cone_limited_fraction): a push that needs
   /// the whole cone for long has no curvature in reserve for what its model does not know. The score is the final
