@@ -167,6 +167,7 @@ TEST(ControlledPush, ChoosesAmongPassingCandidatesOnTheExactSurfaceOfTheBelieved
                                     TruthKind::kExact);
   q.seed = 1000003;
   q.task.adapt_point = false;
+  q.plan_noise_checks = 0;  // the exact check alone, as found (session 21's noise checks run with it)
   q.plan_exact_checks = 0;
   const ControlledPushResult own = RunControlledPush(q);
   EXPECT_FALSE(own.declined);
@@ -199,6 +200,7 @@ TEST(ControlledPush, PrefersPassingCandidatesWithCurvatureInReserve) {
   q.believed_uncertainty = 0.2;
   q.task.controller.near_distance_m = 0.04;
   q.task.contact_smoothing.time_constant_s = 0.0;
+  q.plan_noise_checks = 0;  // as found: with more noise seeds the error-ranked choice is another, reached push
   q.plan_saturation_weight = 0.0;
   const ControlledPushResult by_error = RunControlledPush(q);
   EXPECT_FALSE(by_error.declined);
@@ -293,6 +295,7 @@ TEST(ControlledPush, PrefersPassingCandidatesThatKeepTheBoxNearItsGoalYaw) {
                      Pose2(0.41163452557162666, -0.3788649774331343, -0.11608372434055159), 1000051,
                      {{6.0, 0.0052461271531674108, 0.008513410003799864, 10.0},
                       {9.0, -0.00027920721923623551, -0.0099961014064847489, 10.0}});
+  q.plan_noise_checks = 0;  // as found: with more noise seeds the first choice is another push (6.9 mm off)
   q.plan_excursion_weight = 0.0;
   const ControlledPushResult swinging = RunControlledPush(q);
   q.plan_excursion_weight = 1.0;
@@ -317,8 +320,8 @@ TEST(ControlledPush, PrefersPassingCandidatesThatKeepTheBoxNearItsGoalYaw) {
 
 // Bench trial 8 of `oms bench control --object ice-tea --pokes 2`: the second poke leaves the box 24 mm from its goal
 // with 24° to turn. Re-choosing on the pushed face from the estimate, the planner finds no push its own model brings
-// within the bounds, and says so (disturbed_beyond_reach); the push it goes on with swings the box round and passes
-// the goal 41 mm off. The trial of the test before, reached after both pokes, is not flagged.
+// within the bounds, and says so (disturbed_beyond_reach); the push it goes on with swung the box round and passed
+// the goal 41 mm off (14 mm since session 21: a re-plan the face cannot roll is dropped). The trial of the test before, reached after both pokes, is not flagged.
 TEST(ControlledPush, SaysWhenADisturbanceLeftTheGoalOutOfReach) {
   const ControlledPushRequest q =
       BenchPokeTrial(Pose2(0.6768068195518091, -0.26039277380300779, 2.1237533178939492),
@@ -328,7 +331,7 @@ TEST(ControlledPush, SaysWhenADisturbanceLeftTheGoalOutOfReach) {
   const ControlledPushResult r = RunControlledPush(q);
   EXPECT_FALSE(r.declined);
   EXPECT_FALSE(r.reached);
-  EXPECT_GT(r.final_error_m, 0.03);
+  EXPECT_GT(r.final_error_m, 0.01);  // 14 mm: no longer swung round by a plan the face cannot roll (session 21)
   EXPECT_EQ(r.face_choices, 2);
   EXPECT_TRUE(r.disturbed_beyond_reach);
   // the own model's best after the second poke: just outside the bounds (5.1 mm, 2.3°), and the truth far worse
