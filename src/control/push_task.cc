@@ -18,6 +18,9 @@ namespace {
 Eigen::Vector2d CameraBiasAt(const Eigen::Vector4d& state, const Eigen::Vector2d& p_W) {
   return state.head<2>() + state(2) * Eigen::Vector2d(-p_W.y(), p_W.x());
 }
+
+// a plan the finger can follow: it stays on the face as it rolls and asks for at most 0.9 of the cone
+bool Followable(const PushPlan& plan) { return plan.fits_face && plan.capacity_share <= 0.9; }
 }  // namespace
 
 geometry::Pose2 PoseTracker::Recorrected(const geometry::Pose2& X, const Eigen::Vector4d& from,
@@ -437,8 +440,7 @@ void PushTask::Plan(double t_s, bool keep_unless_no_longer) {
   // a periodic re-plan follows the contact and the estimate; it must not add a detour the old plan did not have
   // (a loop chosen on noise near the goal): then the old plan is tracked on
   if (keep_unless_no_longer && plan_.valid && plan.valid &&
-      (plan.path.length_m() > plan_.path.length_m() - path_s_ + kReplanSlack_m || !plan.fits_face ||
-       plan.capacity_share > 0.9)) {
+      (plan.path.length_m() > plan_.path.length_m() - path_s_ + kReplanSlack_m || !Followable(plan))) {
     return;
   }
   plan_ = plan;
@@ -735,7 +737,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         Plan(t_s);
         // the box left its path: a new one that would roll the finger off the face or ask for more than the cone
         // (a loop of a whole turn, seen) is worse than none — the auxiliary direction steers from here
-        if (plan_.valid && (!plan_.fits_face || plan_.capacity_share > 0.9)) plan_ = PushPlan{};
+        if (plan_.valid && !Followable(plan_)) plan_ = PushPlan{};
         last_ = controller_.Compute(X, p_WF_law, r, X_WG_, FaceOffset(), &plan_, &path_s_, point_->edge);
       }
       if (last_.status == PushStatus::kPushing && touching_ && replacements_ < params_.max_replacements) {
