@@ -120,6 +120,10 @@ PushingPoint CalcPushingPointOnFace(const geometry::Polygon& support_O, int edge
   return out;
 }
 
+double PushLineLean(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in) {
+  return std::acos(std::clamp(-p_OC.normalized().dot(n_in), -1.0, 1.0));
+}
+
 double AuxiliaryDirection(double x, double y, double k) { return std::atan2(-k * y, -x); }
 
 double AuxiliaryDirectionRate(double x, double y, double phi, double k, double floor_sq) {
@@ -573,8 +577,7 @@ PushingPoint PushController::ChoosePushingPoint(const geometry::Pose2& X_WO, con
       pp.n_in_O = n_in;
       pp.p_OC = a + u * t_edge;
       // a line through O leaning near the cone's edge: the task would re-place the finger at the touch
-      const double lean = std::acos(std::clamp(-pp.p_OC.normalized().dot(n_in), -1.0, 1.0));
-      if (offset != 0.0 && lean > params_.max_contact_lean_share * ConeHalfAngle()) continue;
+      if (offset != 0.0 && PushLineLean(pp.p_OC, n_in) > params_.max_contact_lean_share * ConeHalfAngle()) continue;
       pp.corner_shift_m = 0.0;
       const PushPlan plan = PlanBestPath(X_WO, pp.p_OC, X_WG, finger_radius_m);
       if (!plan.valid) continue;

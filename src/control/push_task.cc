@@ -741,8 +741,7 @@ Eigen::Vector3d PushTask::Update(double t_s, const std::optional<sim::ForceReadi
         last_ = controller_.Compute(X, p_WF_law, r, X_WG_, FaceOffset(), &plan_, &path_s_, point_->edge);
       }
       if (last_.status == PushStatus::kPushing && touching_ && replacements_ < params_.max_replacements) {
-        const Eigen::Vector2d h = -last_.p_OC.normalized();  // the contact the law just found
-        const double lean = std::acos(std::clamp(h.dot(point_->n_in_O), -1.0, 1.0));
+        const double lean = PushLineLean(last_.p_OC, point_->n_in_O);  // the contact the law just found
         if (last_.edge == point_->edge &&
             lean > params_.replace_push_angle_share * controller_.ConeHalfAngle()) {
           ++replacements_;

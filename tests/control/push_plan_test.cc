@@ -212,9 +212,9 @@ TEST(ChoosePushingPoint, PicksTheFaceThatFacesTheGoalAndItsCentre) {
 // plan from there, saturated the whole way and 165 mm off.
 TEST(ChoosePushingPoint, OffersNoContactTheTaskWouldReplaceAtTheTouch) {
   const models::BoxModel model = Catalog("cereal");
-  const auto lean_of = [](const PushingPoint& pp) {
-    return std::acos(std::clamp(-pp.p_OC.normalized().dot(pp.n_in_O), -1.0, 1.0));
-  };
+  const auto lean_of = [](const PushingPoint& pp) { return PushLineLean(pp.p_OC, pp.n_in_O); };
+  // 15 mm off the centre of the cereal box's long face, 26 mm in front of O: atan(15/26) = 30°
+  EXPECT_NEAR(PushLineLean(Eigen::Vector2d(-0.026, 0.015), Eigen::Vector2d(1.0, 0.0)), std::atan2(0.015, 0.026), 1e-12);
   PushControllerParams anything;
   anything.max_contact_lean_share = 1.0;
   const PushController unlimited(model, anything);

@@ -45,6 +45,9 @@ PushingPoint CalcInitialPushingPoint(const geometry::Polygon& support_O, const g
 PushingPoint CalcPushingPointOnFace(const geometry::Polygon& support_O, int edge, double push_angle_rad,
                                     double corner_margin_m);
 
+/// How far the push line from contact p_OC through O leans from the face's inward normal n_in (unsigned) [rad].
+double PushLineLean(const Eigen::Vector2d& p_OC, const Eigen::Vector2d& n_in);
+
 /// The auxiliary direction φ_a = atan2(−k y, −x) [rad] for the nonholonomic point at (x, y) in its goal frame
 /// (x along the goal heading, x < 0 before the goal): the seed's φ_a = k η for small angles (eq. 5.7e).
 double AuxiliaryDirection(double x, double y, double k);
